@@ -183,7 +183,7 @@ def test_assess_in_chunks_is_the_profile_run_of_the_section():
     v = 1e-3 * sum(
         rng.uniform(0.2, 1) * np.sin(2 * np.pi * x / w + rng.uniform(0, 6.3)) for w in rng.uniform(3, 60, 12)
     )
-    vehicle = Vehicle("coach", "vertical_vehicle", (("c_s", 2e5), ("c_p", 1e5)))  # a 462.5 m lead-in
+    vehicle = Vehicle("coach", "vertical_vehicle", (("c_s", 2e5), ("c_p", 1e5)))  # a 163.5 m lead-in
     V = 80.0 / 3.6
     plan = run_plan(vehicle, V, 0.25)
     section = Section("s", "test", 0.0, 0.25, v)
@@ -214,7 +214,7 @@ def test_cli_profile_and_assess_take_models_with_several_wheels(tmp_path, capsys
     argv += ["--speed-kmh", "120", "--json"]
     assert main(argv) == 2  # 500 m is shorter than the section lead-in (the car body's slow decay)
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "lead-in 1248.25 m" in err and "--lead-in level" in err
+    assert len(err.splitlines()) == 1 and "lead-in 510 m" in err and "--lead-in level" in err
     assert main([*argv, "--lead-in", "level"]) == 0
     captured = capsys.readouterr()
     case = json.loads(captured.out)["cases"][0]
@@ -255,8 +255,8 @@ def test_too_short_or_too_large_is_one_clear_error(monkeypatch):
     from wrdyn.validation import WorkTooLarge
 
     model = wrdyn.Model("vertical_vehicle")
-    v = np.zeros(int(1268.25 / 0.25) + 1)  # the lead-in at 120 km/h, 1248.25 m, + 2 x 10 m
-    with pytest.raises(ValueError, match="lead-in 1248.25 m and the wheels' overhangs 20 m"):
+    v = np.zeros(int(530.0 / 0.25) + 1)  # the lead-in at 120 km/h, 510 m, + 2 x 10 m
+    with pytest.raises(ValueError, match="lead-in 510 m and the wheels' overhangs 20 m"):
         sampled_response(model, 0.0, 0.25, v, 120 / 3.6, tail_s=0.0)
     monkeypatch.setenv("WRDYN_MAX_SAMPLES", "10000")
     with pytest.raises(WorkTooLarge):

@@ -162,9 +162,10 @@ def test_window_statistics_are_those_of_the_window():
         a = round((start - sec.x0_m) / sec.step_m) * m
         b = round((end - sec.x0_m) / sec.step_m) * m + (1 if end == sec.x0_m + sec.length_m else 0)
         st = merge_partials([w], plan)
-        # chunks are separate runs joined at TRANSIENT_TOL, so not bit for bit
+        # chunks are separate runs joined at TRANSIENT_TOL (the seam moves the force by at most 1e-10
+        # of the mismatch's force scale), so not bit for bit: measured 1.1e-12 on the RMS
         assert st.q9985_force_N == pytest.approx(np.percentile(filt[a:b], 100 * Q_HIGH), rel=1e-9)
-        assert st.rms_force_N == pytest.approx(np.sqrt(np.mean(dq[a:b] ** 2)), rel=1e-12)
+        assert st.rms_force_N == pytest.approx(np.sqrt(np.mean(dq[a:b] ** 2)), rel=1e-9)
         assert st.max_force_N >= dq[a:b].max()
 
 
@@ -240,7 +241,7 @@ def test_plot_section_and_window_rows(tmp_path, capsys):
     names = list(rows[0])
     i = names.index("row")
     assert names[i : i + 5] == ["row", "reconstruction", "waveband_m", "lead_in_m", "assessed_from_m"]
-    assert float(rows[1]["start_m"]) == float(rows[0]["assessed_from_m"]) == 46.75
+    assert float(rows[1]["start_m"]) == float(rows[0]["assessed_from_m"]) == 35.5
     assert max(float(r["max_force_N"]) for r in rows[1:]) == float(rows[0]["max_force_N"])
     assert png.stat().st_size > 10_000
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..timedomain.grid import grid_response, reach, varying_grid_response
 from ..timedomain.hold_wheels import wheel_extent, wheels_grid_response
+from ..timedomain.varying_wheels import varying_wheels_response
 from .plan import RunPlan
 from .stats import Partial, SectionStats, _largest, _smallest, merge_partials, tail_sizes, total_samples
 
@@ -114,7 +115,22 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
     where the speed varies along the section.
     """
     positions, systems = plan.vehicle.wheel_systems()
-    if plan.step_speeds_m_s is not None:  # one wheel: speed_profile_plan refuses several
+    if plan.step_speeds_m_s is not None and len(systems) > 1:  # every wheel at the reference's speeds
+        resp, i_dq, dq, filt = varying_wheels_response(
+            systems,
+            positions,
+            values,
+            first,
+            n_points,
+            g0,
+            g1,
+            step_m=plan.step_m,
+            step_speeds_m_s=plan.step_speeds_m_s[g0:g1],
+            substeps=plan.substeps,
+            reconstruction=plan.reconstruction,
+        )
+        return resp, i_dq, dq, filt, resp.dt_steps
+    if plan.step_speeds_m_s is not None:
         resp, i_dq, dq, filt = varying_grid_response(
             systems[0],
             values,

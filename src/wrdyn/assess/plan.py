@@ -38,6 +38,8 @@ from ..timedomain.grid import (
     lowpass,
     transient_steps,
 )
+from ..timedomain.hold_wheels import wheel_inputs
+from ..timedomain.varying_wheels import check_on_grid
 from ..validation import positive
 from .vehicles import Vehicle
 
@@ -128,10 +130,11 @@ def run_plan(
     check_reconstruction(reconstruction)
     V = float(positive(speed_m_s, "speed_m_s"))
     step = float(positive(step_m, "step_m"))
-    ss = vehicle.state_space()
+    systems = vehicle.wheel_systems()[1]
+    ss = systems[0]
     substeps, dt = grid_steps(ss, V, step)
     sos = lowpass(dt)
-    warm = transient_steps(ss, dt, sos, float(tol))
+    warm = transient_steps(ss, dt, sos, float(tol), wheel_inputs(systems))
     return RunPlan(vehicle, V, step, substeps, dt, math.ceil(warm / substeps), sos, reconstruction)
 
 
@@ -148,7 +151,10 @@ def speed_profile_plan(
     Each grid step runs at its speed rounded to ``resolution_kmh`` (piecewise constant per step);
     the substeps per grid step are those of the slowest speed (so every speed has at least
     :data:`SAMPLES_PER_PERIOD` samples per period and the samples stay uniform in chainage); the
-    warm-up is the longer of those at the slowest and the fastest speed.
+    warm-up is the longer of those at the slowest and the fastest speed. A vehicle with several
+    wheels runs grid step ``j`` at the speed of its reference point there, every wheel at its own
+    position (:mod:`wrdyn.timedomain.varying_wheels`); its wheels must be whole grid steps from the
+    reference point (else one ValueError).
 
     Parameters
     ----------
@@ -164,13 +170,16 @@ def speed_profile_plan(
         Speed resolution [km/h], > 0.
     """
     check_reconstruction(reconstruction)
-    if len(vehicle.spec.wheels) > 1:
-        raise ValueError(
-            f"vehicle {vehicle.name}: a speed that varies along the section is followed for one wheel "
-            "only; give --speed-kmh"
-        )
     step = float(positive(step_m, "step_m"))
-    speeds, substeps, warm = varying_steps(vehicle.state_space(), step_speeds_m_s, step, tol, resolution_kmh)
+    positions, systems = vehicle.wheel_systems()
+    if len(systems) > 1:
+        try:
+            check_on_grid(positions, step)
+        except ValueError as exc:
+            raise ValueError(f"vehicle {vehicle.name}: {exc}") from None
+    speeds, substeps, warm = varying_steps(
+        systems[0], step_speeds_m_s, step, tol, resolution_kmh, inputs=wheel_inputs(systems)
+    )
     dt = step / (substeps * float(speeds.max()))
     mean = speeds.size / float(np.sum(1.0 / speeds))  # length / running time
     return RunPlan(vehicle, mean, step, substeps, dt, warm, lowpass(dt), reconstruction, speeds)

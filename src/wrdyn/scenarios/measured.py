@@ -34,7 +34,7 @@ from ..timedomain.grid import (
 from ..timedomain.hold_wheels import wheel_systems
 from ..validation import nonnegative, positive
 from .measured_speed import varying_sampled
-from .measured_wheels import sampled_wheels_response
+from .measured_wheels import sampled_varying_wheels_response, sampled_wheels_response
 from .response import ProfileResponse
 
 __all__ = ["LEAD_INS", "MeasuredResponse", "coarse_sampling_warning", "measured_response", "sampled_response"]
@@ -139,7 +139,8 @@ def sampled_response(
         Irregularity at the grid points [m].
     speed_m_s : float or ndarray
         V [m/s], > 0; or the speed at each grid point [m/s] (one per value), followed along the
-        profile where it varies (:mod:`wrdyn.scenarios.measured_speed`; one wheel only).
+        profile where it varies (:mod:`wrdyn.scenarios.measured_speed`; several wheels:
+        :mod:`wrdyn.scenarios.measured_wheels`).
     reconstruction : {"cubic", "linear"}
     lead_in : {"section", "level"}
     tail_s : float
@@ -172,14 +173,12 @@ def _sampled(model, x0_m, step_m, values, speed_m_s, reconstruction, lead_in, ta
     positions, systems = wheel_systems(model)
     V = _one_speed(speed_m_s)
     if V is None:  # a speed that varies along the profile, grid step by grid step
-        if len(systems) > 1:
-            raise ValueError(
-                "a speed that varies along the profile is followed for one wheel only; give --speed-kmh"
-            )
         v = np.asarray(values, dtype=float)
         if waveband_m is not None:
             v = filter_waveband(v, step_m, waveband_m)
         kw = dict(reconstruction=reconstruction, lead_in=lead_in, tail_s=tail_s, resolution_kmh=resolution)
+        if len(systems) > 1:  # every wheel at its own position, at the reference point's speeds
+            return sampled_varying_wheels_response(positions, systems, x0_m, step_m, v, speed_m_s, **kw)
         *out, steps = varying_sampled(systems[0], x0_m, step_m, v, speed_m_s, **kw)
         return *out, {}, steps
     if len(systems) > 1:
@@ -275,7 +274,8 @@ def measured_response(
     speed_m_s : float or ndarray
         V [m/s], > 0; or the speed at each grid point of the (resampled) profile [m/s], followed
         grid step by grid step where it varies (:mod:`wrdyn.scenarios.measured_speed`: each step
-        at its first point's speed rounded to ``speed_resolution_kmh``; one-wheel models only).
+        at its first point's speed rounded to ``speed_resolution_kmh``; a model with several
+        wheels: every wheel at its own position, at the reference point's speed).
     unit : {"m", "mm"}, optional
         Unit of the irregularity column (default: the header's, else m).
     step_m : float, optional

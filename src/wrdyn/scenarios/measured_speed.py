@@ -10,7 +10,8 @@
   weighted by chainage); the lead-in is the longer of the rule at the slowest and the fastest
   speed (:func:`varying_steps`).
 * ``--lead-in level`` runs its level track at the first step's speed, the tail at the last one's.
-* A model with several wheels is refused (one line): that route assumes one speed.
+* A model with several wheels: :func:`wrdyn.scenarios.measured_wheels.sampled_varying_wheels_response`
+  (every wheel at its own position, grid step j at the reference point's speed).
 """
 
 from __future__ import annotations
@@ -76,6 +77,7 @@ def varying_steps(
     step_m: float,
     tol: float = TRANSIENT_TOL,
     resolution_kmh: float = SPEED_RESOLUTION_KMH,
+    inputs: np.ndarray | None = None,
 ) -> tuple[np.ndarray, int, int]:
     """``(rounded speed of each grid step [m/s], substeps, lead-in [grid steps])`` (module docstring).
 
@@ -90,6 +92,8 @@ def varying_steps(
         Start-up / seam tolerance (:data:`wrdyn.timedomain.grid.TRANSIENT_TOL`).
     resolution_kmh : float
         Speed resolution [km/h], > 0.
+    inputs : ndarray, optional
+        Every wheel's input column, (n, wheels), for the lead-in of a model with several wheels.
     """
     step = float(positive(step_m, "step_m"))
     raw = np.asarray(step_speeds_m_s, dtype=float)
@@ -101,7 +105,7 @@ def varying_steps(
     warm = 0
     for V in {v_lo, v_hi}:
         dt_v = step / (substeps * V)
-        warm = max(warm, math.ceil(transient_steps(ss, dt_v, lowpass(dt_v), float(tol)) / substeps))
+        warm = max(warm, math.ceil(transient_steps(ss, dt_v, lowpass(dt_v), float(tol), inputs) / substeps))
     return speeds, substeps, warm
 
 

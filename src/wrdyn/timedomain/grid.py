@@ -9,11 +9,12 @@
   and the percentiles; the peaks themselves are then located on the continuous response).
 * **Start-up and seams**: a run starts from static equilibrium at its first value. The mismatch
   of that state decays as a free response of the cascade solver + 20 Hz low-pass; the lead-in is
-  the number of steps after which ``cond(V) rho^N <= TRANSIENT_TOL`` for that cascade's discrete
-  transition matrix (``rho`` its spectral radius, ``V`` its eigenvectors, states scaled to
-  newtons), rounded up to grid steps. Nothing before it is counted; the same length is the
-  warm-up before each chunk of a long section. The undamped model never forgets its start and is
-  refused.
+  the number of steps after which the error of the force and of the filtered force is at most
+  ``TRANSIENT_TOL`` times the mismatch's force scale, by the output-weighted modal bound
+  ``sum_i |c_out v_i| |w_i^T e0| |lam_i|^N`` with every state scaled by its stationary size
+  (:mod:`wrdyn.timedomain.leadin`), rounded up to grid steps. Nothing before it is counted; the
+  same length is the warm-up before each chunk of a long section. The undamped model never
+  forgets its start and is refused.
 """
 
 from __future__ import annotations
@@ -24,10 +25,9 @@ import numpy as np
 import scipy.signal
 
 from ..excitations.reconstruct import SPLINE_MARGIN, PolyInput, check_reconstruction, segment_polynomials
-from .discretise import discretise
 from .hold import HoldResponse, simulate_hold
 from .statespace import StateSpace
-from .steps import modes, time_step
+from .steps import time_step
 
 __all__ = [
     "LOWPASS_HZ",
@@ -45,7 +45,7 @@ __all__ = [
     "varying_grid_response",
 ]
 
-TRANSIENT_TOL = 1e-10  # start-up / seam error bound relative to the force-scale state mismatch
+TRANSIENT_TOL = 1e-10  # start-up / seam force error bound relative to the mismatch's force scale
 SAMPLES_PER_PERIOD = 10  # samples per period of the fastest mode: sampled peak within 5 %, then refined
 LOWPASS_HZ = 20.0  # EN 14363-style low-pass of the force before the percentile
 LOWPASS_ORDER = 4
@@ -65,29 +65,30 @@ def lowpass(dt: float) -> np.ndarray:
     return scipy.signal.butter(LOWPASS_ORDER, LOWPASS_HZ, fs=1.0 / dt, output="sos")
 
 
-def transient_steps(ss: StateSpace, dt: float, sos: np.ndarray, tol: float = TRANSIENT_TOL) -> int:
-    """Computation steps after which any initial-state mismatch of solver + filter is <= ``tol``.
+def transient_steps(
+    ss: StateSpace, dt: float, sos: np.ndarray, tol: float = TRANSIENT_TOL, inputs: np.ndarray | None = None
+) -> int:
+    """Computation steps after which an initial-state mismatch of solver + filter moves the force
+    and the filtered force by at most ``tol`` times the mismatch's force scale.
 
-    The free response of the cascade is ``e_{k+1} = M e_k`` with ``M = [[Phi, 0], [Bf c, Af]]``
-    (``c`` the force row of ``C``, ``(Af, Bf)`` the filter). Model states are scaled by ``|c|`` so
-    all states are in newtons; then ``|e_k| <= cond(V) rho^k |e_0|``.
+    The output-weighted modal bound of :mod:`wrdyn.timedomain.leadin` (states scaled by their
+    stationary size under a white track slope, the force scale that of the force they carry).
+
+    Parameters
+    ----------
+    ss : StateSpace
+    dt : float
+        Computation step [s].
+    sos : ndarray
+        The low-pass (:func:`lowpass`) at ``1/dt``.
+    tol : float
+        Relative tolerance [1] (:data:`TRANSIENT_TOL`).
+    inputs : ndarray, optional
+        (n, wheels): every wheel's input column of a model with several wheels (default ``ss.B``).
     """
-    disc = discretise(ss, dt)
-    c = ss.C[ss.output_index(ss.force_output)]
-    Af, Bf, _, _ = scipy.signal.zpk2ss(*scipy.signal.sos2zpk(sos))
-    n, nf = ss.n_states, Af.shape[0]
-    M = np.zeros((n + nf, n + nf))
-    M[:n, :n] = disc.Phi
-    M[n:, :n] = np.outer(Bf[:, 0], c)
-    M[n:, n:] = Af
-    scale = np.concatenate((np.where(c != 0, np.abs(c), 1.0), np.ones(nf)))
-    Ms = (scale[:, None] * M) / scale[None, :]
-    lam, V, _ = modes(Ms, what="the solver and filter cascade", cond_max=math.inf)
-    rho = float(np.max(np.abs(lam)))
-    kappa = float(np.linalg.cond(V))
-    if not rho < 1.0 or not math.isfinite(kappa):
-        raise ValueError("the solver and filter cascade does not decay: chunks cannot be joined")
-    return max(1, math.ceil(math.log(max(kappa, 1.0) / tol) / -math.log(rho)))
+    from .leadin import lead_in_steps
+
+    return lead_in_steps(ss, dt, sos, float(tol), inputs)
 
 
 def reach(reconstruction: str) -> int:

@@ -32,7 +32,7 @@ from .grid import grid_response
 from .hold import HoldResponse, _by_output_at, hold_blocks
 from .statespace import StateSpace, as_state_space
 
-__all__ = ["WheelsResponse", "wheel_extent", "wheel_systems", "wheels_grid_response"]
+__all__ = ["WheelsResponse", "wheel_extent", "wheel_inputs", "wheel_systems", "wheels_grid_response"]
 
 SNAP = 1e-9  # a wheel offset this close to a whole number of steps [steps] is that number
 _BLOCK = 32768  # samples per block when the states are read back (bounds the memory)
@@ -64,6 +64,12 @@ def wheel_systems(model) -> tuple[np.ndarray, tuple[StateSpace, ...]]:
         for i in range(B.shape[1])
     )
     return positions, systems
+
+
+def wheel_inputs(systems: tuple[StateSpace, ...]) -> np.ndarray:
+    """Every wheel's input column ``B_i``, (n, wheels): what drives the lead-in's reference track
+    (:func:`wrdyn.timedomain.grid.transient_steps`)."""
+    return np.column_stack([np.asarray(s.B, dtype=float) for s in systems])
 
 
 def _snap(x: np.ndarray | float) -> np.ndarray:
