@@ -362,7 +362,11 @@ def measured(chain, tmp_path_factory) -> Measured:
         return 1.0 / tau if 0.0 < s < tau else -1.0 / tau if tau < s < 2 * tau else 0.0
 
     outputs = ["f1", "z1", "z2"]
-    one = ref.simulate(chain.asm, outputs, hat, dhat, lambda s: 0.0, dt * np.arange(n), breaks=kinks)
+    # rtol 1e-12: at 1e-10 the reference's own error (~1e-8 of f1's peak) moved with the last bit
+    # of dt (a different lead-in length rounds the route's times differently)
+    one = ref.simulate(
+        chain.asm, outputs, hat, dhat, lambda s: 0.0, dt * np.arange(n), breaks=kinks, rtol=1e-12
+    )
     y_ref = np.zeros((n, len(outputs)))
     assert v[0] == 0.0 and abs(v[-1]) < 1e-30  # level 0 before and after: the inner hats only
     for j in range(1, v.size - 1):  # the hat of grid point j starts at grid point j - 1

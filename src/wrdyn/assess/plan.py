@@ -11,10 +11,11 @@ mismatch, and no statistic counts before it (``assessed_from_m`` in the table).
 Chunks and seams: a long section is cut into chunks of ``chunk_points`` grid steps. Each chunk is
 simulated from a warm-up start ``warmup_points`` grid steps before its core, from static
 equilibrium, and only its core enters the statistics. The mismatch of the initial state decays
-as a free response of the cascade solver + filter; the warm-up is the number of steps after which
-``cond(V) rho^N <= TRANSIENT_TOL`` for that cascade's discrete transition matrix (``rho`` its
-spectral radius, ``V`` its eigenvectors, states scaled to newtons), so every seam changes the
-force by at most ``TRANSIENT_TOL`` times the force-scale state mismatch. The undamped model
+as a free response of the cascade solver + filter; the warm-up is the number of steps after
+which the output-weighted modal bound on the force and the filtered force is at most
+``TRANSIENT_TOL`` of the mismatch's force scale, every state scaled by its stationary size
+(:mod:`wrdyn.timedomain.leadin`), so every seam changes the reported force by at most
+``TRANSIENT_TOL`` times the mismatch's force scale. The undamped model
 (``c_t = 0``) never forgets its start and is refused.
 """
 
