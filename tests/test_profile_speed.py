@@ -83,10 +83,10 @@ def test_the_speed_flag_overrides_a_varying_column_in_one_line(tmp_path, capsys)
 def test_refusals_are_one_line(tmp_path, capsys):
     path = _speed_file(tmp_path, lambda x: 80.0 + 0.1 * x)
     # several wheels follow it (tests/test_varying_wheels.py) unless a wheel is off the grid
-    argv = ["profile", path, "--model", "vertical_vehicle", "--lead-in", "level", "--l-b", "1.3"]
+    argv = ["profile", path, "--model", "vertical_vehicle", "--lead-in", "level", "--l-b", "1.2345"]
     assert main(argv) == 2
     err = capsys.readouterr().err
-    assert "is not on the 0.25 m grid" in err and "give --speed-kmh" in err and "Traceback" not in err
+    assert "whole number of computation steps" in err and "give --speed-kmh" in err and "Traceback" not in err
     assert main(["profile", path, "--speed-resolution-kmh", "0"]) == 2
     assert "--speed-resolution-kmh" in capsys.readouterr().err
 

@@ -187,20 +187,21 @@ def test_cli_speed_resolution(tmp_path, capsys):
 
 def test_several_wheels_off_the_grid_and_a_varying_speed_are_refused(tmp_path, capsys):
     # A varying speed with several wheels is followed (tests/test_varying_wheels.py) where every
-    # wheel is a whole number of grid steps from the reference point; l_b = 1.3 m is not (0.25 m).
+    # wheel is a whole number of computation steps from the reference point (the substeps raised
+    # up to 8x for it); l_b = 1.2345 m puts a wheel at 39.938 grid steps of 0.25 m: no fit.
     from wrdyn.assess import Vehicle
 
-    car = Vehicle("car", model="vertical_vehicle", values=(("l_b", 1.3),))
+    car = Vehicle("car", model="vertical_vehicle", values=(("l_b", 1.2345),))
     with pytest.raises(
         ValueError, match="vehicle car: a speed that varies along the section needs every wheel"
     ):
         speed_profile_plan(car, np.full(10, 30.0), STEP)
     vehicles = tmp_path / "car.toml"
-    vehicles.write_text('[[vehicles]]\nname = "car"\nmodel = "vertical_vehicle"\nl_b_m = 1.3\n')
+    vehicles.write_text('[[vehicles]]\nname = "car"\nmodel = "vertical_vehicle"\nl_b_m = 1.2345\n')
     path = _speed_file(tmp_path, lambda x: np.where(x < 200.0, 120.0, 60.0))
     assert main(["assess", path, "--quiet", "--vehicles", str(vehicles)]) == 1  # the file rejected, one line
     err = capsys.readouterr().err
-    assert "is not on the 0.25 m grid" in err and "give --speed-kmh" in err and "Traceback" not in err
+    assert "whole number of computation steps" in err and "give --speed-kmh" in err and "Traceback" not in err
 
 
 def test_linear_recursion_is_the_sequential_loop():

@@ -25,7 +25,7 @@ from wrdyn.scenarios.measured import sampled_response
 from wrdyn.timedomain.grid import quantised_speeds
 
 DESCRIPTION = vertical_vehicle()
-STEP = 0.1  # m: the default wheel positions (+-10, +-7.5 m) are whole grid steps
+STEP = 0.1  # m: the default wheel positions (+-10, +-7.5 m) are whole grid steps (0.2 m: 37.5)
 OUTPUTS = ["dq_1", "dq_4", "a_car_front"]
 
 
@@ -36,10 +36,10 @@ def _values(seed: int) -> dict[str, float]:
     return out | {p.name: p.default for p in DESCRIPTION.parameters if p.name in ("l_b", "l_c")}
 
 
-def _profile(seed: int, length: float) -> tuple[np.ndarray, np.ndarray]:
+def _profile(seed: int, length: float, step: float = STEP) -> tuple[np.ndarray, np.ndarray]:
     """A smooth random profile [m], level (0) over its first and last 10 m."""
     rng = np.random.default_rng(seed)
-    x = np.arange(0.0, length + STEP / 2, STEP)
+    x = np.arange(0.0, length + step / 2, step)
     v = sum(
         rng.uniform(0.2, 1.0) * 1e-3 * np.sin(2 * np.pi * x / w + rng.uniform(0, 2 * np.pi))
         for w in rng.uniform(1.5, 25.0, 12)
@@ -94,17 +94,21 @@ def _reference(asm, values_at, slope_at, runs, positions_out):
     return out[inverse]
 
 
-def test_every_wheel_at_its_position_at_a_speed_that_varies():
-    """History and located extremes against solve_ivp: 160, then 100, then 140 km/h."""
+@pytest.mark.parametrize("step", [STEP, 2 * STEP])
+def test_every_wheel_at_its_position_at_a_speed_that_varies(step):
+    """History and located extremes against solve_ivp: 160, then 100, then 140 km/h. On the 0.2 m
+    grid the wheels at +-7.5 m are half a grid step off it: their knots fall inside the reference
+    point's grid steps (the substeps raised to an even number)."""
     values = _values(3)
     model = wrdyn.Model("vertical_vehicle", **values)
-    x, v = _profile(3, 40.0)
-    kmh = np.where(x < 15.0, 160.0, np.where(x < 25.0, 100.0, 140.0))
-    resp, _, start = sampled_response(model, 0.0, STEP, v, kmh / 3.6, lead_in="level", tail_s=0.1)
+    x, v = _profile(3, 40.0, step)
+    kmh = np.where(x < 15.0 - 1e-9, 160.0, np.where(x < 25.0 - 1e-9, 100.0, 140.0))
+    resp, _, start = sampled_response(model, 0.0, step, v, kmh / 3.6, lead_in="level", tail_s=0.1)
     hist = resp.history
     steps = quantised_speeds(kmh[:-1] / 3.6)  # the route's rule: each grid step at its first point's
     assert start == -10.0  # counted from where the front wheel reaches the profile, all at rest
-    runs = [(start, 15.0, steps[0]), (15.0, 25.0, steps[150]), (25.0, hist.distance[-1] + 1e-9, steps[-1])]
+    mid = steps[round(20.0 / step)]
+    runs = [(start, 15.0, steps[0]), (15.0, 25.0, mid), (25.0, hist.distance[-1] + 1e-9, steps[-1])]
     pick = np.linspace(0, hist.distance.size - 1, 240).astype(int)
     where = np.concatenate((hist.distance[pick], [resp.position_of_max, resp.position_of_min]))
     spline = scipy.interpolate.CubicSpline(x, v, bc_type="not-a-knot")
@@ -118,6 +122,37 @@ def test_every_wheel_at_its_position_at_a_speed_that_varies():
     t_end = sum((b - a) / V for a, b, V in runs[:2])
     k = np.searchsorted(hist.distance, 25.0)
     assert hist.t[k] - hist.t[0] == pytest.approx(t_end, rel=1e-12)
+
+
+@pytest.mark.parametrize("reconstruction", ["cubic", "linear"])
+def test_a_constant_speed_through_the_varying_route_is_the_one_speed_route(reconstruction):
+    """Wheels half a grid step off (0.2 m grid): the cut polynomials and both limits at the wheels'
+    knots (a linear reconstruction's slope jumps there) against the one-speed several-wheel route,
+    which shifts each wheel's own run by a fraction of a step instead."""
+    from wrdyn.timedomain.grid import grid_steps, lowpass
+    from wrdyn.timedomain.hold_wheels import wheel_extent, wheel_systems, wheels_grid_response
+    from wrdyn.timedomain.varying_wheels import varying_wheels_response, wheel_substeps
+
+    positions, systems = wheel_systems(wrdyn.Model("vertical_vehicle"))
+    step, V = 0.2, 100 / 3.6
+    x, v = _profile(5, 120.0, step)
+    v = np.concatenate((np.zeros(150), v))  # 30 m level: every wheel of both routes starts at rest
+    m = wheel_substeps(positions, step, grid_steps(systems[0], V, step)[0])
+    assert m % 2 == 0 and np.any(np.abs(positions / step - np.round(positions / step)) > 0.4)
+    rear, front = wheel_extent(positions, step)
+    args = (systems, positions, v, 0, v.size, rear, v.size - 1 - front)
+    kw = dict(step_m=step, substeps=m, reconstruction=reconstruction)
+    one = wheels_grid_response(*args, speed_m_s=V, sos=lowpass(step / (m * V)), **kw)
+    var = varying_wheels_response(*args, step_speeds_m_s=np.full(v.size - 1 - front - rear, V), **kw)
+    scale = np.max(np.abs(one[2]))
+    assert np.max(np.abs(var[2] - one[2])) <= 1e-11 * scale
+    assert np.max(np.abs(var[0].y_left[var[1]] - one[0].y_left[one[1]])) <= 1e-11 * scale
+    assert np.max(np.abs(var[3] - one[3])) <= 1e-11 * scale
+    n = one[2].size
+    for sign in (1.0, -1.0):
+        assert var[0].extreme(var[1], sign, 0, n - 1)[0] == pytest.approx(
+            one[0].extreme(one[1], sign, 0, n - 1)[0], rel=1e-11
+        )
 
 
 def _speeds(n: int) -> np.ndarray:
@@ -191,7 +226,7 @@ def test_cli_profile_and_assess_follow_the_speed_column_with_several_wheels(tmp_
     for key in ("max_force_N", "min_force_N", "speed_min_kmh", "speed_max_kmh"):
         assert row[key] == pytest.approx(prof[key], rel=1e-9), key
     assert row["position_of_max_m"] == pytest.approx(prof["position_of_max_m"], abs=1e-6)
-    # a wheel off the grid is refused in one line (exit 2)
-    assert main([*argv, "--l-b", "1.3", "--step-m", "0.25"]) == 2
+    # a wheel that no computation step fits is refused in one line (exit 2)
+    assert main([*argv, "--l-b", "1.2345"]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and "is not on the 0.25 m grid" in err and "--speed-kmh" in err
+    assert len(err.splitlines()) == 1 and "whole number of computation steps" in err and "--speed-kmh" in err

@@ -40,7 +40,6 @@ from ..timedomain.grid import (
     transient_steps,
 )
 from ..timedomain.hold_wheels import wheel_inputs
-from ..timedomain.varying_wheels import check_on_grid
 from ..validation import positive
 from .vehicles import Vehicle
 
@@ -154,8 +153,8 @@ def speed_profile_plan(
     :data:`SAMPLES_PER_PERIOD` samples per period and the samples stay uniform in chainage); the
     warm-up is the longer of those at the slowest and the fastest speed. A vehicle with several
     wheels runs grid step ``j`` at the speed of its reference point there, every wheel at its own
-    position (:mod:`wrdyn.timedomain.varying_wheels`); its wheels must be whole grid steps from the
-    reference point (else one ValueError).
+    position (:mod:`wrdyn.timedomain.varying_wheels`; the substeps raised where needed to put every
+    wheel on a computation step, else one ValueError).
 
     Parameters
     ----------
@@ -173,14 +172,15 @@ def speed_profile_plan(
     check_reconstruction(reconstruction)
     step = float(positive(step_m, "step_m"))
     positions, systems = vehicle.wheel_systems()
-    if len(systems) > 1:
-        try:
-            check_on_grid(positions, step)
-        except ValueError as exc:
-            raise ValueError(f"vehicle {vehicle.name}: {exc}") from None
-    speeds, substeps, warm = varying_steps(
-        systems[0], step_speeds_m_s, step, tol, resolution_kmh, inputs=wheel_inputs(systems)
-    )
+    wheels = dict(inputs=wheel_inputs(systems), positions_m=positions) if len(systems) > 1 else {}
+    try:
+        speeds, substeps, warm = varying_steps(
+            systems[0], step_speeds_m_s, step, tol, resolution_kmh, **wheels
+        )
+    except ValueError as exc:
+        if not wheels:
+            raise
+        raise ValueError(f"vehicle {vehicle.name}: {exc}") from None
     dt = step / (substeps * float(speeds.max()))
     mean = speeds.size / float(np.sum(1.0 / speeds))  # length / running time
     return RunPlan(vehicle, mean, step, substeps, dt, warm, lowpass(dt), reconstruction, speeds)

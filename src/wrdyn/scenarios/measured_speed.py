@@ -78,6 +78,7 @@ def varying_steps(
     tol: float = TRANSIENT_TOL,
     resolution_kmh: float = SPEED_RESOLUTION_KMH,
     inputs: np.ndarray | None = None,
+    positions_m: np.ndarray | None = None,
 ) -> tuple[np.ndarray, int, int]:
     """``(rounded speed of each grid step [m/s], substeps, lead-in [grid steps])`` (module docstring).
 
@@ -94,6 +95,9 @@ def varying_steps(
         Speed resolution [km/h], > 0.
     inputs : ndarray, optional
         Every wheel's input column, (n, wheels), for the lead-in of a model with several wheels.
+    positions_m : ndarray, optional
+        The wheels' positions [m] of a model with several wheels: the substeps are raised to put
+        every wheel on a computation step (:func:`wrdyn.timedomain.varying_wheels.wheel_substeps`).
     """
     step = float(positive(step_m, "step_m"))
     raw = np.asarray(step_speeds_m_s, dtype=float)
@@ -102,6 +106,10 @@ def varying_steps(
     speeds = quantised_speeds(raw, float(positive(resolution_kmh, "resolution_kmh")))
     v_lo, v_hi = float(speeds.min()), float(speeds.max())
     substeps, _ = grid_steps(ss, v_lo, step)
+    if positions_m is not None:
+        from ..timedomain.varying_wheels import wheel_substeps
+
+        substeps = wheel_substeps(positions_m, step, substeps)
     warm = 0
     for V in {v_lo, v_hi}:
         dt_v = step / (substeps * V)

@@ -176,17 +176,21 @@ def sampled_varying_wheels_response(
     Times are from where the reference point is at the profile's first point (at the first
     step's speed where it starts beyond it).
     """
-    from ..timedomain.varying_wheels import check_on_grid, varying_wheels_response
+    from ..timedomain.varying_wheels import varying_wheels_response
     from .measured_speed import varying_steps
 
     v = np.asarray(values, dtype=float)
     sp = np.asarray(point_speeds_m_s, dtype=float)
     if sp.shape != v.shape:
         raise ValueError(f"speed_m_s must be one speed or {v.size} speeds [m/s], one per grid point")
-    check_on_grid(positions_m, step_m)
     ss = systems[0]
     steps, m, lead = varying_steps(
-        ss, sp[:-1], step_m, resolution_kmh=resolution_kmh, inputs=wheel_inputs(systems)
+        ss,
+        sp[:-1],
+        step_m,
+        resolution_kmh=resolution_kmh,
+        inputs=wheel_inputs(systems),
+        positions_m=positions_m,
     )
     rear, front = wheel_extent(positions_m, step_m)
     n_tail = math.ceil(float(nonnegative(tail_s, "tail_s")) * float(steps[-1]) / step_m - 1e-9)

@@ -73,22 +73,29 @@ def linear_recursion(a: np.ndarray, u: np.ndarray, x0: complex) -> np.ndarray:
 
 class _SteppedInput:
     """The reconstruction's polynomials run at a speed per grid step (the interface of
-    :class:`wrdyn.excitations.reconstruct.PolyInput` that the peak search uses: ``at``)."""
+    :class:`wrdyn.excitations.reconstruct.PolyInput` that the peak search uses: ``at``).
 
-    def __init__(self, coef: np.ndarray, step: float, substeps: int, speeds: np.ndarray):
+    ``shift`` (0 <= shift < substeps): sample ``k`` reads the polynomials ``shift`` substeps further
+    on (a wheel ahead of the reference point by a fraction of a grid step; ``coef`` then has one
+    row more than ``speeds``), at the speed of the reference point's grid step ``k // substeps``.
+    """
+
+    def __init__(self, coef: np.ndarray, step: float, substeps: int, speeds: np.ndarray, shift: int = 0):
         self.coef, self.step, self.m, self.V = coef, float(step), int(substeps), speeds
-        self.n = coef.shape[0] * self.m + 1
+        self.shift = int(shift)
+        self.n = (speeds.size if self.shift else coef.shape[0]) * self.m + 1
 
     def spatial(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(s, V)``: the spatial derivatives (4, len(k)) [m/m^r] at samples ``k`` (right limits;
         the last sample its left limit) and their steps' speeds [m/s]."""
         k = np.asarray(k, dtype=int)
-        i = np.minimum(k // self.m, self.coef.shape[0] - 1)
-        u = (k - i * self.m) * (self.step / self.m)
+        K = k + self.shift
+        i = np.minimum(K // self.m, self.coef.shape[0] - 1)
+        u = (K - i * self.m) * (self.step / self.m)
         c0, c1, c2, c3 = self.coef[i].T
         s = np.stack([c0 + u * (c1 + u * (c2 + u * c3)), c1 + u * (2.0 * c2 + 3.0 * u * c3)])
         s = np.concatenate((s, np.stack([2.0 * c2 + 6.0 * u * c3, 6.0 * c3])))
-        return s, self.V[i]
+        return s, (self.V[np.minimum(k // self.m, self.V.size - 1)] if self.shift else self.V[i])
 
     def at(self, k: np.ndarray) -> np.ndarray:
         """The time derivatives ``(eta, eta', eta'', eta''')`` at the samples ``k``, (4, len(k))."""
@@ -160,9 +167,14 @@ def varying_response(
     substeps: int,
     speeds: np.ndarray,
     outputs: tuple[int, ...] | None,
+    shift: int = 0,
 ) -> VaryingResponse | None:
     """The response to the polynomials ``coef`` (S, 4), grid step ``j`` at ``speeds[j]`` [m/s],
-    from equilibrium at the first value; None where ``A`` has no safe modal form."""
+    from equilibrium at the first value; None where ``A`` has no safe modal form.
+
+    ``shift`` > 0: the input is read ``shift`` computation steps further on (``coef`` (S + 1, 4);
+    :class:`_SteppedInput`): a wheel whose knots fall on computation steps inside the grid steps.
+    """
     A, B = np.ascontiguousarray(ss.A, dtype=float), np.ascontiguousarray(ss.B, dtype=float)
     modal = _modal_of(A.tobytes(), B.tobytes(), A.shape[0])
     kept = None if modal is None else _kept_modes(modal[0])
@@ -177,15 +189,19 @@ def varying_response(
     kern = np.stack([dts[:, None] * (h / m) ** r * phis[r] * beta[keep] for r in range(ORDER)])
     kern = kern[:, inv]  # (4, S, modes): the input kernel of every grid step
     s = _spatial_samples(coef, h, m)  # (4, S, m)
+    first = coef[0, 0]
+    if shift:  # every computation step still inside one polynomial: the substeps from `shift` on
+        s = s.reshape(ORDER, -1)[:, shift : shift + speeds.size * m].reshape(ORDER, speeds.size, m)
+        first = s[0, 0, 0]
     poles = np.exp(z)[inv]
-    x0 = Winv @ np.linalg.solve(A, -B * coef[0, 0])
+    x0 = Winv @ np.linalg.solve(A, -B * first)
     q = np.empty((keep.size, s.shape[1] * m + 1), dtype=complex)
     for c, i in enumerate(keep):  # one time-varying first-order recursion per mode kept
         u = np.empty(s.shape[1:], dtype=complex)
         u.real = sum(s[r] * kern[r, :, c].real[:, None] for r in range(ORDER))
         u.imag = sum(s[r] * kern[r, :, c].imag[:, None] for r in range(ORDER))
         q[c] = linear_recursion(np.repeat(poles[:, c], m), u.reshape(-1), x0[i])
-    inp = _SteppedInput(coef, h, m, speeds)
+    inp = _SteppedInput(coef, h, m, speeds, shift)
     Wk = W[:, keep] * weight[None, :]
     y, y_left = _outputs(ss, q, Wk, inp, s, outputs)
     index = np.repeat(inv, m)  # the distinct dt of every computation step
@@ -200,16 +216,7 @@ def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
     last, V_last = inp.spatial([inp.n - 1])
     sd = np.concatenate((s.reshape(ORDER, -1), last), axis=1)  # (4, N) spatial, right limits
     Vs = np.append(V, V_last)
-    grid = m * np.arange(1, S)  # inner grid points
-    c_prev = inp.coef[:-1]  # the left limits: the previous step's polynomial at its end
-    hs = inp.step
-    left = np.stack(
-        [
-            c_prev[:, 1] + hs * (2.0 * c_prev[:, 2] + 3.0 * hs * c_prev[:, 3]),
-            2.0 * c_prev[:, 2] + 6.0 * hs * c_prev[:, 3],
-        ]
-    )
-    Vl = inp.V[:-1]
+    grid, Vl, left = _left_limits(inp, sd, m * np.arange(1, S))
     curv = ss.has_curvature_term
     y, y_left = {}, {}
     for i in range(ss.C.shape[0]) if outputs is None else outputs:
@@ -223,6 +230,30 @@ def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
         yl[grid] += jump
         y[i], y_left[i] = yi, yl
     return y, y_left
+
+
+def _left_limits(inp: _SteppedInput, sd: np.ndarray, grid: np.ndarray):
+    """``(samples, speeds [m/s], (s1, s2) [m/m^r])``: where the input jumps, and its left limits.
+
+    The speed changes at the inner grid points ``grid`` of the reference point. Without a shift
+    the polynomial changes there too: the left limit is the previous one at its end. With a
+    shift the input is smooth there (only the speed jumps), and its polynomials change at the
+    samples ``m g - shift`` (one speed on both sides).
+    """
+    hs = inp.step
+
+    def end_of(c):  # the spatial slope and curvature of polynomials at their ends
+        return np.stack(
+            [c[:, 1] + hs * (2.0 * c[:, 2] + 3.0 * hs * c[:, 3]), 2.0 * c[:, 2] + 6.0 * hs * c[:, 3]]
+        )
+
+    if not inp.shift:
+        return grid, inp.V[:-1], end_of(inp.coef[:-1])
+    knots = inp.m * np.arange(1, inp.coef.shape[0]) - inp.shift
+    V_knots = inp.V[knots // inp.m]
+    samples = np.concatenate((grid, knots))
+    speeds = np.concatenate((inp.V[:-1], V_knots))
+    return samples, speeds, np.concatenate((sd[1:3, grid], end_of(inp.coef[:-1])), axis=1)
 
 
 def varying_lowpass(

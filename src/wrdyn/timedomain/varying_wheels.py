@@ -2,20 +2,22 @@
 
 The vehicle's reference point (``a = 0``) runs over the section's grid; its grid step ``j`` takes
 ``h / V_j`` (``V_j`` the speed there), and every wheel moves with it, so wheel ``i`` (at
-``a_i``, forward positive) runs its own grid step ``j + a_i / h`` in that time at ``V_j``. Where
-``a_i`` is a whole number of grid steps, wheel ``i``'s input over reference step ``j`` is exactly
-one polynomial of the reconstruction at one speed: the one-wheel time-varying recursion
-(:func:`wrdyn.timedomain.varying.varying_response`) on the reconstruction shifted by ``a_i``, with
-the reference point's speeds. By linearity the response is the sum over wheels (as
-:mod:`wrdyn.timedomain.hold_wheels` at one speed); every wheel's samples are the vehicle's, so
-the sum is sample by sample, with both limits where the speed (and a linear reconstruction's
-slope) jumps. The 20 Hz low-pass filters the summed force at each step's ``dt``
-(:func:`wrdyn.timedomain.varying.varying_lowpass`).
+``a_i``, forward positive) runs the stretch ``[x_j + a_i, x_{j+1} + a_i)`` in that time at
+``V_j``. Where ``a_i`` is a whole number ``P_i`` of computation steps (``h / m``), each of the
+wheel's computation steps lies inside one polynomial of the reconstruction, at one speed: the
+one-wheel time-varying recursion (:func:`wrdyn.timedomain.varying.varying_response`) on the
+reconstruction read ``P_i`` substeps further on, with the reference point's speeds, is exact
+(its polynomials cut where the wheel's knots fall inside the reference point's grid steps). By
+linearity the response is the sum over wheels (as :mod:`wrdyn.timedomain.hold_wheels` at one
+speed); every wheel's samples are the vehicle's, so the sum is sample by sample, with both
+limits where the speed (and a linear reconstruction's slope) jumps. The 20 Hz low-pass filters
+the summed force at each step's ``dt`` (:func:`wrdyn.timedomain.varying.varying_lowpass`).
 
-A wheel offset that is not a whole number of grid steps (within :data:`SNAP`) would put that
-wheel's knots inside the reference point's steps, where the speed is one but the polynomial
-changes: refused in one line (:func:`check_on_grid`), as is a model whose ``A`` has no safe modal
-form (the recursion needs it).
+The substeps are raised, where needed, to the smallest number (at most :data:`MAX_FACTOR` times
+the rule's) that makes every ``a_i`` a whole number of computation steps (:func:`wheel_substeps`:
+vertical_vehicle's 7.5 m on a 0.2 m grid needs an even number). Wheel positions that no such
+number fits are refused in one line, as is a model whose ``A`` has no safe modal form (the
+recursion needs it).
 """
 
 from __future__ import annotations
@@ -23,27 +25,54 @@ from __future__ import annotations
 import numpy as np
 
 from .grid import chunk_polynomials
-from .hold_wheels import SNAP, _snap
+from .hold_wheels import _snap
 from .peaks import extreme
 from .statespace import StateSpace
 from .varying import varying_lowpass, varying_response
 
-__all__ = ["VaryingWheelsResponse", "check_on_grid", "varying_wheels_response"]
+__all__ = [
+    "MAX_FACTOR",
+    "VaryingWheelsResponse",
+    "varying_wheels_response",
+    "wheel_offsets",
+    "wheel_substeps",
+]
 
 
-def check_on_grid(positions_m: np.ndarray, step_m: float) -> np.ndarray:
-    """The wheel offsets in whole grid steps (int), or one ValueError naming the wheel off the grid."""
-    off = np.asarray(positions_m, dtype=float) / float(step_m)
+MAX_FACTOR = 8  # the substeps may be raised up to this many times the rule's to fit the wheels
+
+
+def _fits(positions_m: np.ndarray, step_m: float, substeps: int) -> bool:
+    off = np.asarray(positions_m, dtype=float) * substeps / float(step_m)
     snapped = _snap(off)
-    bad = np.flatnonzero(snapped != np.round(snapped))
-    if bad.size:
-        a = float(np.asarray(positions_m)[bad[0]])
-        raise ValueError(
-            f"a speed that varies along the section needs every wheel a whole number of grid steps from "
-            f"the reference point: a wheel at {a:g} m is not on the {step_m:g} m grid (within {SNAP:g} "
-            "steps); give --speed-kmh, or resample to a step that divides the wheel positions"
-        )
-    return np.round(snapped).astype(int)
+    return bool(np.all(snapped == np.round(snapped)))
+
+
+def wheel_substeps(positions_m: np.ndarray, step_m: float, substeps: int) -> int:
+    """The smallest substeps ``>= substeps`` that put every wheel a whole number of computation
+    steps from the reference point (module docstring), or one ValueError naming a wheel."""
+    for m in range(int(substeps), MAX_FACTOR * int(substeps) + 1):
+        if _fits(positions_m, step_m, m):
+            return m
+    pos = np.asarray(positions_m, dtype=float)
+    alone = [
+        any(_fits(a, step_m, m) for m in range(int(substeps), MAX_FACTOR * int(substeps) + 1)) for a in pos
+    ]
+    bad = pos[alone.index(False)] if False in alone else pos[0]
+    raise ValueError(
+        f"a speed that varies along the section needs every wheel a whole number of computation steps "
+        f"from the reference point: a wheel at {bad:g} m is not, on the {step_m:g} m grid with "
+        f"{substeps} to {MAX_FACTOR * substeps} substeps; give --speed-kmh, or resample to a step that "
+        "divides the wheel positions"
+    )
+
+
+def wheel_offsets(positions_m: np.ndarray, step_m: float, substeps: int) -> np.ndarray:
+    """The wheel offsets in whole computation steps (int), or one ValueError (:func:`wheel_substeps`)."""
+    if not _fits(positions_m, step_m, substeps):
+        wheel_substeps(positions_m, step_m, substeps)  # raises where no substeps fit
+        raise ValueError(f"{substeps} substeps per grid step do not put every wheel on a computation step")
+    return np.round(_snap(np.asarray(positions_m, dtype=float) * substeps / float(step_m))).astype(int)
 
 
 class VaryingWheelsResponse:
@@ -113,19 +142,21 @@ def varying_wheels_response(
     speeds = np.asarray(step_speeds_m_s, dtype=float)
     if speeds.shape != (j1 - j0,) or not np.all(speeds > 0.0):
         raise ValueError(f"step_speeds_m_s must be {j1 - j0} speeds > 0 [m/s], one per grid step")
-    off = check_on_grid(positions_m, step_m)
+    m = int(substeps)
+    off = wheel_offsets(positions_m, step_m, m)
     ss0 = systems[0]
     i_dq = ss0.output_index(ss0.force_output)
     outputs = tuple(range(ss0.n_outputs)) if all_outputs else (i_dq,)
     wheels = []
     for ss, o in zip(systems, off, strict=True):
-        g0, g1 = j0 + int(o), j1 + int(o)
+        g0, shift = divmod(j0 * m + int(o), m)  # the wheel's first grid step, substeps into it
+        g1 = g0 + (j1 - j0) + (1 if shift else 0)
         if g0 < 0 or g1 > n_points - 1:
             raise ValueError(
-                f"a wheel at {o * step_m:g} m leaves the section (grid {g0}..{g1} of 0..{n_points - 1})"
+                f"a wheel at {o * step_m / m:g} m leaves the section (grid {g0}..{g1} of 0..{n_points - 1})"
             )
         coef = chunk_polynomials(values, first, n_points, g0, g1, step_m, reconstruction)
-        resp = varying_response(ss, coef, step_m, substeps, speeds, outputs)
+        resp = varying_response(ss, coef, step_m, m, speeds, outputs, shift)
         if resp is None:
             raise ValueError(
                 "a speed that varies along the section with several wheels needs a safe modal form of "
@@ -137,7 +168,7 @@ def varying_wheels_response(
     if not filtered:
         return resp, i_dq, dq, None
     # the trapezoid of each step ends on the left limit where the speed changes (one-wheel rule)
-    change = int(substeps) * (np.flatnonzero(np.diff(speeds) != 0.0) + 1)
+    change = m * (np.flatnonzero(np.diff(speeds) != 0.0) + 1)
     end = dq[1:].copy()
     end[change - 1] = resp.y_left[i_dq][change]
     return resp, i_dq, dq, varying_lowpass(dq, resp.dts, resp.dt_index, end)
