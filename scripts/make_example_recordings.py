@@ -10,7 +10,10 @@ They are not measured data; they exist so that the examples of docs/assess.md ru
   section in km/h;
 * ``coarse_1m.tsv``: tab-separated, no header, 1 m spacing, mm (columns given on the command line);
 * ``ramp.csv``: a line speed that varies along the section (braking from 100 to 80 km/h over
-  200 m, recorded to 0.1 km/h), followed by ``wrdyn profile`` and ``wrdyn assess``.
+  200 m, recorded to 0.1 km/h), followed by ``wrdyn profile`` and ``wrdyn assess``;
+* ``car_export.txt``: a recording car's text export, columns aligned by runs of spaces (leading
+  spaces, no delimiter character), units in brackets in the header, chainage in km, two channels,
+  a stretch of ``NaN`` in the left channel, 0.25 m spacing.
 
 Run: python scripts/make_example_recordings.py
 """
@@ -85,6 +88,20 @@ def ramp() -> str:
     return "\n".join(lines) + "\n"
 
 
+def car_export() -> str:
+    x, left = _mm(250.0, 0.25, 61)
+    _, right = _mm(250.0, 0.25, 62)
+    lines = [
+        "# SYNTHETIC (scripts/make_example_recordings.py); recording car export, line 9",
+        "# columns aligned with spaces",
+        f"{'Chainage [km]':>15}{'Left [mm]':>14}{'Right [mm]':>14}",
+    ]
+    for i, (c, a, b) in enumerate(zip(3.2 + x / 1000.0, left, right, strict=True)):
+        a_text = "NaN" if 600 <= i < 612 else f"{a:.3f}"  # 3 m without the left channel
+        lines.append(f"{c:>15.5f}{a_text:>14}{b:>14.3f}")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     OUT.mkdir(parents=True, exist_ok=True)
     for name, text in (
@@ -92,6 +109,7 @@ def main() -> None:
         ("sections.csv", sections()),
         ("coarse_1m.tsv", coarse()),
         ("ramp.csv", ramp()),
+        ("car_export.txt", car_export()),
     ):
         (OUT / name).write_text(text)
         print(f"wrote {OUT / name} ({text.count(chr(10))} lines)")

@@ -177,6 +177,9 @@ def test_speed_column(tmp_path, capsys):
         ("x,y,w\n0,0,0\n", 1, "no irregularity column"),
         ("x,y,z\n0,0\n", 2, "expected 3 fields, got 2 fields"),
         ("position_km,irregularity_mm\n0,0\n,1\n", 3, "position: expected a finite number"),
+        # whitespace-delimited: the line of the file, not of the collapsed bytes pyarrow reads
+        ("  x [m]   z [mm]\n  0.0   1.0\n\n  0.5   1.x  # c\n", 4, "expected 2 numbers, got '1.x'"),
+        ("  x [m]   z [mm]\n  0.0   1.0\n  0.5\n", 3, "expected 2 numbers, got 1 fields"),
     ],
 )
 def test_bad_rows_are_named_by_line(tmp_path, text, line, fragment):
@@ -184,6 +187,53 @@ def test_bad_rows_are_named_by_line(tmp_path, text, line, fragment):
     with pytest.raises(RecordingError) as exc:
         read_recording(p)
     assert str(exc.value).startswith(f"{p} line {line}: ") and fragment in str(exc.value)
+
+
+def _aligned(rows, widths=(24, 24, 24), sep="  ") -> str:
+    """Rows as a recording car exports them: right-aligned columns, runs of spaces between."""
+    return "".join(sep.join(f"{f:>{w}}" for f, w in zip(r, widths, strict=True)) + "\n" for r in rows)
+
+
+def test_whitespace_delimited_export_reads_like_the_csv(tmp_path):
+    # Columns aligned by runs of spaces, leading spaces, units in brackets, chainage in km, a NaN
+    # gap, a comment after the data, CRLF line ends: the delimiter is guessed (no , or ;).
+    left, right = MM.copy(), -0.5 * MM
+    left[100:110] = np.nan
+    cols = zip(X.tolist(), left.tolist(), right.tolist(), strict=True)
+    nums = [(repr(a / 1000), repr(b), repr(c)) for a, b, c in cols]
+    text = "# recording car export\n" + _aligned([("Chainage [km]", "Left [mm]", "Right [mm]"), *nums])
+    text = text.replace("\n", " # end\r\n", 1 + 7).replace(" # end\r\n", "\r\n", 2)
+    ws = _write(tmp_path, "car.txt", text)
+    csv = "chainage_km,left_mm,right_mm\n" + "".join(f"{a},{b},{c}\n" for a, b, c in nums)
+    ref = read_sections(_write(tmp_path, "car.csv", csv))
+    rec = read_recording(ws)
+    assert (rec.delimiter, rec.decimal, rec.units) == ("whitespace", ".", rec.units | {"chainage": "km"})
+    assert list(rec.columns.values()) == ["Chainage [km]", "Left [mm]", "Right [mm]"]
+    warnings = []
+    got = read_sections(ws, on_warning=warnings.append)
+    pieces = [(s.channel, s.piece, s.n_points) for s in got]
+    assert pieces == [("left", 0, 100), ("left", 1, 491), ("right", 0, 601)]
+    for a, b in zip(got, ref, strict=True):  # the same floats as the comma-separated file
+        assert np.array_equal(a.values, b.values) and (a.x0_m, a.step_m, a.gaps) == (b.x0_m, b.step_m, b.gaps)
+    assert len(warnings) == 1 and "channel left: gap (no data)" in warnings[0]
+
+
+def test_whitespace_delimiter_given(tmp_path, capsys):
+    # A tab in the first line reads as tab-delimited (an empty field between two tabs is a gap)
+    # unless --delimiter whitespace is given: then runs of tabs and spaces are one delimiter.
+    nums = [(repr(a), repr(b)) for a, b in zip(X.tolist(), MM.tolist(), strict=True)]
+    p = _write(tmp_path, "mixed.txt", "position_m\tirregularity_mm\n" + _aligned(nums, (10, 24), "\t \t"))
+    ref = read_sections(_plain(tmp_path))
+    with pytest.raises(RecordingError, match="line 2: expected 2 numbers, got 3 fields"):
+        read_recording(p)
+    (sec,) = read_sections(p, fmt=RecordingFormat(delimiter="whitespace"))
+    assert np.array_equal(sec.values, ref[0].values)
+    cases = _profile_json(p, "--delimiter", "whitespace", "--speed-kmh", "100")
+    assert cases[0]["max_force_N"] == _profile_json(_plain(tmp_path), "--speed-kmh", "100")[0]["max_force_N"]
+    capsys.readouterr()
+    assert main(["profile", p, "--delimiter", "spaces"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--delimiter: expected one of , ; tab | whitespace" in err
 
 
 def test_columns_by_position_in_a_headerless_file(tmp_path):

@@ -29,7 +29,8 @@ import math
 import os
 from collections.abc import Callable
 
-from ..excitations import RecordedPiece, RecordingFormat, read_recording, resample_uniform
+from ..excitations import RecordedPiece, RecordingFormat, read_recording
+from ..excitations.measured import grid_step, uniform_samples
 from ..excitations.recording import MAX_STEP_M
 from ..models import DEFAULT_MODEL, get_spec
 from ..scenarios.measured_speed import grid_speeds
@@ -155,14 +156,15 @@ def read_vehicles(path: str | os.PathLike) -> list[Vehicle]:
 # ---------------------------------------------------------------------------------------------
 def _section(piece: RecordedPiece, step: float | None) -> Section:
     label = f"{piece.source}: section {piece.section}"
-    prof = resample_uniform(piece.position_m, piece.values_m, step, label)
-    speed_kmh, speed_grid = grid_speeds(piece, prof.x)
+    # the grid and its values only: the reconstruction is built per chunk by the simulation
+    x, values = uniform_samples(piece.position_m, piece.values_m, step, label)
+    speed_kmh, speed_grid = grid_speeds(piece, x)
     return Section(
         piece.section,
         piece.source,
-        prof.start,
-        prof.step,
-        prof.values,
+        float(x[0]),
+        grid_step(x),
+        values,
         speed_kmh,
         channel=piece.channel,
         piece=piece.piece,
@@ -187,7 +189,8 @@ def read_sections(
 
     The reader is :func:`wrdyn.excitations.read_recording` (columns, units, delimiter, decimal
     comma, several channels, falling chainage, NaN gaps); each piece is resampled onto its uniform
-    grid (:func:`wrdyn.excitations.resample_uniform`, ``step`` default its median spacing).
+    grid (:func:`wrdyn.excitations.measured.uniform_samples`, linear, ``step`` default its
+    median spacing).
 
     Parameters
     ----------

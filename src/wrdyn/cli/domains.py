@@ -113,7 +113,7 @@ TEXT_FLAGS: dict[str, str] = {
     "--vehicles": "a .toml or .json file",
     "--scheduler": "in-process, local or tcp://HOST:PORT",
     "--equation": "an equation's key (h_z, h_dq, ...)",
-    "--delimiter": ", ; tab |",
+    "--delimiter": ", ; tab | whitespace",
 }
 
 #: Fewest spectral lines a random realisation may have: with fewer, its RMS is that of a few

@@ -14,7 +14,7 @@ from .parsing import CliError, check_domain, flag_value, optional_value
 
 __all__ = ["add_reading_options", "force_flag", "reading_format", "static_load_N", "warn"]
 
-_DELIMITERS = {",": ",", ";": ";", "tab": "\t", "\\t": "\t", "\t": "\t", "|": "|"}
+_DELIMITERS = {",": ",", ";": ";", "tab": "\t", "\\t": "\t", "\t": "\t", "|": "|", "whitespace": "whitespace"}
 
 
 def add_reading_options(p: argparse.ArgumentParser) -> None:
@@ -38,7 +38,12 @@ def add_reading_options(p: argparse.ArgumentParser) -> None:
         choices=("kmh", "m_per_s"),
         help="unit of a speed column whose header names none (kmh)",
     )
-    g.add_argument("--delimiter", default=None, metavar="D", help="field delimiter: , ; tab | (guessed)")
+    g.add_argument(
+        "--delimiter",
+        default=None,
+        metavar="D",
+        help="field delimiter: , ; tab | or whitespace (runs of spaces/tabs); guessed",
+    )
     g.add_argument(
         "--decimal",
         default=None,
@@ -84,7 +89,7 @@ def reading_format(args: argparse.Namespace):
     delimiter = args.delimiter
     if delimiter is not None:
         if delimiter not in _DELIMITERS:
-            raise CliError(f"--delimiter: expected one of , ; tab |, got {delimiter!r}")
+            raise CliError(f"--delimiter: expected one of , ; tab | whitespace, got {delimiter!r}")
         delimiter = _DELIMITERS[delimiter]
     channels = ()
     if args.irregularity_column is not None:

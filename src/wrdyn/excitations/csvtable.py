@@ -5,6 +5,15 @@ comments, so ``#`` comments (whole lines or after the data) are cut from the byt
 every line break so that line numbers stay those of the file. A row pyarrow refuses, and every
 later check that finds a bad row, is reported as ``"<file> line <n>: <problem>"``: the line
 numbers are found by a scan of the lines that runs only when there is an error to report.
+
+Whitespace-delimited files (columns separated by runs of spaces or tabs, as track recording
+exports write them) are turned into single-space-delimited bytes first (:func:`collapse_whitespace`:
+``bytes.replace`` passes, every line break kept), then read by pyarrow in the same way.
+
+pyarrow runs on one thread (``use_threads=False``): ``wrdyn assess`` runs one task per core, and
+arrow's own thread pool is not one of the pools that the one-thread-per-task rule pins
+(threadpoolctl covers BLAS/OpenMP only), so a threaded read would oversubscribe the cores; on the
+2-core machine it also cost more CPU time than it saved wall time (docs/assess.md, "Parse speed").
 """
 
 from __future__ import annotations
@@ -17,8 +26,10 @@ from dataclasses import dataclass, field
 
 __all__ = [
     "NULLS",
+    "WHITESPACE",
     "CsvTable",
     "RecordingError",
+    "collapse_whitespace",
     "detect_format",
     "open_table",
     "read_columns",
@@ -47,9 +58,44 @@ def strip_comments(buf: bytes) -> bytes:
     return _COMMENT.sub(b"", buf) if b"#" in buf else buf
 
 
+#: The delimiter value that means: runs of spaces and tabs (``--delimiter whitespace``).
+WHITESPACE = "whitespace"
+
+
 def split_fields(text: str, delimiter: str) -> list[str]:
     """The stripped fields of one line (no quoting: recordings are numbers and plain names)."""
-    return [f.strip().strip('"') for f in text.split(delimiter)]
+    parts = text.split() if delimiter == WHITESPACE else text.split(delimiter)
+    return [f.strip().strip('"') for f in parts]
+
+
+def header_fields(text: str, delimiter: str) -> list[str]:
+    """The names of a header line; with whitespace delimiters a bracketed unit joins its name
+    (``Chainage [km]   Level [mm]`` -> ``Chainage [km]``, ``Level [mm]``)."""
+    fields = split_fields(text, delimiter)
+    if delimiter != WHITESPACE:
+        return fields
+    out: list[str] = []
+    for f in fields:
+        if out and f[:1] in "[(" and f:
+            out[-1] = f"{out[-1]} {f}"
+        else:
+            out.append(f)
+    return out
+
+
+def collapse_whitespace(buf: bytes) -> bytes:
+    """``buf`` with every run of spaces and tabs one space, none at the start or end of a line.
+
+    Line breaks are kept (line numbers stay those of the file). Each step is a ``bytes`` method
+    (C speed); halving the runs takes log2 of the longest run passes.
+    """
+    buf = buf.replace(b"\t", b" ")
+    while b"  " in buf:
+        buf = buf.replace(b"  ", b" ")
+    for a, b in ((b"\n ", b"\n"), (b" \n", b"\n"), (b" \r", b"\r")):
+        buf = buf.replace(a, b)
+    buf = buf[1:] if buf.startswith(b" ") else buf
+    return buf[:-1] if buf.endswith(b" ") else buf
 
 
 #: Fields read as NaN (a gap) in a number column, as pyarrow's ``null_values``.
@@ -68,15 +114,25 @@ def _to_float(text: str, decimal: str) -> float | None:
 def detect_format(lines: Sequence[str], delimiter: str | None, decimal: str | None) -> tuple[str, str]:
     """``(delimiter, decimal mark)``: the given ones, else guessed from the first lines.
 
-    The delimiter is ``;`` or a tab where the first line has one, else ``,``. The decimal mark is
-    ``,`` where the delimiter is not a comma and a data line holds a comma, else ``.``.
+    The delimiter is ``;`` or a tab where the first line has one; else whitespace (runs of spaces
+    and tabs, :data:`WHITESPACE`) where no line holds a ``,`` or ``;`` and one holds a space
+    between fields; else ``,``. The decimal mark is ``,`` where the delimiter is not a comma and a data
+    line holds a comma, else ``.``.
     """
     first = lines[0] if lines else ""
     if delimiter is None:
-        delimiter = ";" if ";" in first else "\t" if "\t" in first else ","
+        delimiter = ";" if ";" in first else "\t" if "\t" in first else _comma_or_whitespace(lines)
     if decimal is None:
         decimal = "," if delimiter != "," and any("," in ln for ln in lines[1:] or lines) else "."
     return delimiter, decimal
+
+
+def _comma_or_whitespace(lines: Sequence[str]) -> str:
+    """``WHITESPACE`` where no line holds a ``,`` or ``;`` and one holds a space or tab between
+    fields, else ``,`` (the first line has no tab here: that would be a tab-delimited file)."""
+    marks = any(c in ln for ln in lines for c in ",;")
+    spaced = any(" " in ln.strip() or "\t" in ln.strip() for ln in lines)
+    return WHITESPACE if spaced and not marks else ","
 
 
 def _head(buf: bytes, name: str, count: int) -> list[tuple[int, int, str]]:
@@ -117,7 +173,7 @@ class CsvTable:
         Field delimiter and decimal mark used.
     columns : dict of int to ndarray
         The columns read, by 0-based index: float64 (NaN where a field is empty or NaN), or a
-        pyarrow array of strings for text columns.
+        pyarrow dictionary array (int32 codes, string ids) for text columns.
     n_rows : int
         Data rows.
     """
@@ -131,7 +187,11 @@ class CsvTable:
     decimal: str
     columns: dict = field(repr=False)
     n_rows: int = 0
-    body: bytes = field(default=b"", repr=False)
+    body: bytes | memoryview = field(default=b"", repr=False)
+
+    def body_lines(self) -> list[bytes]:
+        """The lines pyarrow read (no header, no comments), for the scans of error messages."""
+        return bytes(self.body).split(b"\n")
 
     def column_name(self, i: int) -> str:
         """The header name of column ``i`` (0-based), or ``column <i+1>`` without a header."""
@@ -140,7 +200,7 @@ class CsvTable:
     def line_of(self, row: int) -> int:
         """File line number of data row ``row`` (0-based); a scan, for error messages only."""
         seen = -1
-        for lineno, raw in enumerate(self.body.split(b"\n"), start=self.skip_lines + 1):
+        for lineno, raw in enumerate(self.body_lines(), start=self.skip_lines + 1):
             if raw.strip():
                 seen += 1
                 if seen == row:
@@ -156,7 +216,7 @@ def _diagnose(table: CsvTable, numeric: Sequence[int]) -> RecordingError | None:
     """The first bad data line of the body as a RecordingError (None if the scan finds none)."""
     n = len(table.header) if table.header else table.n_fields
     every = len(numeric) == n  # a table of numbers only: the messages of the two-column format
-    for lineno, raw in enumerate(table.body.split(b"\n"), start=table.skip_lines + 1):
+    for lineno, raw in enumerate(table.body_lines(), start=table.skip_lines + 1):
         if not raw.strip():
             continue
         try:
@@ -199,13 +259,34 @@ def open_table(path: str, delimiter: str | None = None, decimal: str | None = No
     first_line, after_first, first = head[0]
     fields = split_fields(first, delimiter)
     has_header = all(_to_float(f, decimal) is None or not f for f in fields)
+    if has_header:
+        fields = header_fields(first, delimiter)
     header = tuple(fields) if has_header else None
     start = after_first if has_header else _line_start(raw, after_first)
     skip = first_line if has_header else first_line - 1
-    body = strip_comments(raw[start:])  # the bytes pyarrow reads: no header, no comments
     return CsvTable(
-        path, header, first_line if has_header else 0, skip, len(fields), delimiter, decimal, {}, 0, body
+        path,
+        header,
+        first_line if has_header else 0,
+        skip,
+        len(fields),
+        delimiter,
+        decimal,
+        {},
+        0,
+        _body(raw, start, delimiter),
     )
+
+
+def _body(raw: bytes, start: int, delimiter: str) -> bytes | memoryview:
+    """The bytes pyarrow reads: from ``start`` (after the header), no comments, one delimiter.
+
+    Without comments or whitespace delimiters it is a view of ``raw`` (no copy of the file).
+    """
+    comments = raw.find(b"#", start) >= 0
+    if delimiter == WHITESPACE:
+        return collapse_whitespace(strip_comments(raw[start:]) if comments else raw[start:])
+    return strip_comments(raw[start:]) if comments else memoryview(raw)[start:]
 
 
 def _line_start(buf: bytes, after: int) -> int:
@@ -213,15 +294,23 @@ def _line_start(buf: bytes, after: int) -> int:
     return buf.rfind(b"\n", 0, max(after - 1, 0)) + 1
 
 
-def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence[int] = ()) -> CsvTable:
-    """``table`` with the columns ``numeric`` (float64) and ``text_columns`` (strings) parsed.
+#: Largest pyarrow block [bytes]: a file up to this size is parsed as one block, so each column is
+#: one chunk and reaches numpy without a copy; beyond it the chunks are joined once.
+MAX_BLOCK_BYTES = 1 << 28
 
-    pyarrow reads the bytes after the header in one pass; an empty field or ``NaN`` reads as NaN.
-    A line pyarrow refuses is named by :func:`_diagnose`.
+
+def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence[int] = ()) -> CsvTable:
+    """``table`` with the columns ``numeric`` (float64) and ``text_columns`` (dictionary) parsed.
+
+    pyarrow reads the bytes after the header in one pass, each column straight into its type (no
+    type inference): float64 for numbers, where an empty field or ``NaN`` reads as NaN, and
+    dictionary-encoded strings for text (a section id: one code per row, the ids once). A line
+    pyarrow refuses is named by :func:`_diagnose`.
     """
     pa, pc = _pyarrow()
     names = [f"c{i}" for i in range(table.n_fields)]
-    types = {names[i]: pa.float64() for i in numeric} | {names[i]: pa.string() for i in text_columns}
+    text_type = pa.dictionary(pa.int32(), pa.string())
+    types = {names[i]: pa.float64() for i in numeric} | {names[i]: text_type for i in text_columns}
     body = table.body
     bad: list[int] = []
 
@@ -230,11 +319,15 @@ def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence
             bad.append(row.number)
         return "skip"
 
+    block = max(1 << 20, min(len(body) + 1, MAX_BLOCK_BYTES))
     try:
         parsed = pc.read_csv(
             pa.py_buffer(body),
-            read_options=pc.ReadOptions(column_names=names, use_threads=False),
-            parse_options=pc.ParseOptions(delimiter=table.delimiter, invalid_row_handler=invalid),
+            read_options=pc.ReadOptions(column_names=names, use_threads=False, block_size=block),
+            parse_options=pc.ParseOptions(
+                delimiter=" " if table.delimiter == WHITESPACE else table.delimiter,
+                invalid_row_handler=invalid,
+            ),
             convert_options=pc.ConvertOptions(
                 column_types=types,
                 include_columns=[names[i] for i in sorted({*numeric, *text_columns})],
@@ -248,6 +341,8 @@ def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence
     if parsed is None or bad:
         exc = _diagnose(table, numeric)
         raise exc if exc is not None else RecordingError(f"{table.name}: not a CSV table pyarrow can read")
+    if text_columns and parsed.column(names[text_columns[0]]).num_chunks > 1:
+        parsed = parsed.unify_dictionaries()  # one dictionary for all blocks before joining them
     cols = {i: parsed.column(names[i]).to_numpy(zero_copy_only=False) for i in numeric}
     cols |= {i: parsed.column(names[i]).combine_chunks() for i in text_columns}
     return dataclasses.replace(table, columns=cols, n_rows=parsed.num_rows)

@@ -10,7 +10,7 @@ from ..validation import as_float_array
 from .base import Profile
 from .reconstruct import DEFAULT_RECONSTRUCTION, check_reconstruction, segment_polynomials
 
-__all__ = ["MeasuredProfile", "resample_uniform"]
+__all__ = ["MeasuredProfile", "grid_step", "resample_uniform", "uniform_samples"]
 
 
 class MeasuredProfile(Profile):
@@ -52,7 +52,7 @@ class MeasuredProfile(Profile):
         if x.ndim != 1 or x.shape != values.shape or x.size < 2:
             raise ValueError("x and values must be 1-D arrays of the same length >= 2")
         self.x, self.values = x, values
-        self.step = float((x[-1] - x[0]) / (x.size - 1))
+        self.step = grid_step(x)
         self.start, self.end = float(x[0]), float(x[-1])
         self.level_before, self.level_after = float(values[0]), float(values[-1])
         self.shortest_wavelength = 2.0 * self.step
@@ -76,6 +76,40 @@ class MeasuredProfile(Profile):
         return c1 + r * (2.0 * c2 + 3.0 * r * c3)
 
 
+def grid_step(x: np.ndarray) -> float:
+    """The step [m] of a uniform grid ``x`` [m], as :class:`MeasuredProfile` states it."""
+    return float((x[-1] - x[0]) / (x.size - 1))
+
+
+def uniform_samples(
+    raw_x: np.ndarray, raw_values: np.ndarray, step: float | None, source: str
+) -> tuple[np.ndarray, np.ndarray]:
+    """``(grid, values)``: the uniform grid ``raw_x[0] + j*step`` [m] and the data at it.
+
+    The values are the data interpolated linearly (``np.interp``). No reconstruction is built:
+    this is the part of :func:`resample_uniform` that a reader needs, without the spline's
+    coefficients (which ``wrdyn assess`` builds per chunk).
+
+    Parameters
+    ----------
+    raw_x : ndarray
+        Strictly increasing positions [m], at least 2.
+    raw_values : ndarray
+        Irregularity at ``raw_x`` [m].
+    step : float or None
+        Grid step [m], > 0; default the median spacing.
+    source : str
+        Name used in the error message.
+    """
+    rx, rv = raw_x, raw_values
+    h = float(np.median(np.diff(rx))) if step is None else step
+    n = math.floor((rx[-1] - rx[0]) / h * (1 + 1e-12)) + 1
+    if n < 2:
+        raise ValueError(f"{source}: step {h} m is longer than the profile ({rx[-1] - rx[0]} m)")
+    grid = rx[0] + h * np.arange(n)
+    return grid, np.interp(grid, rx, rv)
+
+
 def resample_uniform(
     raw_x: np.ndarray, raw_values: np.ndarray, step: float | None, source: str
 ) -> MeasuredProfile:
@@ -92,10 +126,5 @@ def resample_uniform(
     source : str
         Name used in the error message and kept as ``MeasuredProfile.source``.
     """
-    rx, rv = raw_x, raw_values
-    h = float(np.median(np.diff(rx))) if step is None else step
-    n = math.floor((rx[-1] - rx[0]) / h * (1 + 1e-12)) + 1
-    if n < 2:
-        raise ValueError(f"{source}: step {h} m is longer than the profile ({rx[-1] - rx[0]} m)")
-    grid = rx[0] + h * np.arange(n)
-    return MeasuredProfile(grid, np.interp(grid, rx, rv), raw_x=rx, raw_values=rv, source=source)
+    grid, values = uniform_samples(raw_x, raw_values, step, source)
+    return MeasuredProfile(grid, values, raw_x=raw_x, raw_values=raw_values, source=source)

@@ -130,22 +130,39 @@ class Recording:
     warnings: tuple[str, ...] = ()
 
 
-def _sections(t: CsvTable, sec: int | None) -> list[tuple[str, np.ndarray]]:
-    """``(section id, row indices in file order)`` per section, in order of first appearance."""
+def _sections(t: CsvTable, sec: int | None) -> list[tuple[str, np.ndarray | slice]]:
+    """``(section id, its rows in file order)`` per section, in order of first appearance.
+
+    The rows are a slice where the section's rows are consecutive in the file (the usual layout:
+    no copies of its columns), else an index array.
+    """
     if sec is None:
-        return [(os.path.splitext(os.path.basename(t.name))[0], np.arange(t.n_rows))]
-    enc = t.columns[sec].dictionary_encode()
-    codes = np.asarray(enc.indices.to_numpy(zero_copy_only=False))
-    ids = [str(s).strip() for s in enc.dictionary.to_pylist()]
+        return [(os.path.splitext(os.path.basename(t.name))[0], slice(0, t.n_rows))]
+    col = t.columns[sec]  # dictionary-encoded by the reader: codes in order of first appearance
+    codes = np.asarray(col.indices.to_numpy(zero_copy_only=False))
+    ids = [str(s).strip() for s in col.dictionary.to_pylist()]
     empty = [k for k, s in enumerate(ids) if not s]
     if empty:
         raise t.error(int(np.flatnonzero(codes == empty[0])[0]), "empty section")
+    starts = np.flatnonzero(np.diff(codes)) + 1
+    if starts.size == len(ids) - 1:  # each section one run of rows, in order of first appearance
+        bounds = [0, *starts.tolist(), codes.size]
+        return [(ids[k], slice(bounds[k], bounds[k + 1])) for k in range(len(ids))]
     order = np.argsort(codes, kind="stable")
     bounds = np.searchsorted(codes[order], np.arange(len(ids) + 1))
     return [(ids[k], order[bounds[k] : bounds[k + 1]]) for k in range(len(ids))]
 
 
-def _check_positions(t: CsvTable, where: str, rows: np.ndarray, x: np.ndarray, max_gap_m) -> bool:
+def _n_rows(rows: np.ndarray | slice) -> int:
+    return rows.stop - rows.start if isinstance(rows, slice) else rows.size
+
+
+def _row(rows: np.ndarray | slice, k: int) -> int:
+    """Data row (0-based, of the file) of the ``k``-th row of a section."""
+    return rows.start + k if isinstance(rows, slice) else int(rows[k])
+
+
+def _check_positions(t: CsvTable, where: str, rows, x: np.ndarray, max_gap_m) -> bool:
     """Whether the section runs along falling chainage; errors name the first bad line."""
     d = np.diff(x)
     falling = bool(d.size and d[0] < 0)
@@ -153,12 +170,13 @@ def _check_positions(t: CsvTable, where: str, rows: np.ndarray, x: np.ndarray, m
     if bad.size:
         k = int(bad[0]) + 1
         word = "decrease" if falling else "increase"
-        raise t.error(int(rows[k]), f"{where}position {x[k]!r} m does not {word} (previous {x[k - 1]!r} m)")
+        raise t.error(_row(rows, k), f"{where}position {x[k]!r} m does not {word} (previous {x[k - 1]!r} m)")
     if max_gap_m is not None:
         over = np.flatnonzero(np.abs(d) > max_gap_m)
         if over.size:
             k = int(over[0]) + 1
-            raise t.error(int(rows[k]), f"{where}gap {abs(d[k - 1]):.6g} m exceeds max_gap {max_gap_m:.6g} m")
+            gap = f"{where}gap {abs(d[k - 1]):.6g} m exceeds max_gap {max_gap_m:.6g} m"
+            raise t.error(_row(rows, k), gap)
     return falling
 
 
@@ -287,16 +305,15 @@ def read_recording(
         if bad.size:
             raise t.error(int(bad[0]), f"irregularity value {v[bad[0]]!r} is not finite")
     pieces, warnings = [], []
-    for sid, rows in _sections(t, sec):
+    for sid, rows in _sections(t, sec):  # rows: a slice (a view, no copy) or an index array
         where = f"section {sid}: " if sec is not None else ""
-        if rows.size < 2:
-            raise RecordingError(f"{name}: {where}need at least 2 data lines, found {rows.size}")
-        whole = rows.size == t.n_rows  # one section: no copies
-        x = x_all if whole else x_all[rows]
+        if _n_rows(rows) < 2:
+            raise RecordingError(f"{name}: {where}need at least 2 data lines, found {_n_rows(rows)}")
+        x = x_all[rows]
         falling = _check_positions(t, where, rows, x, max_gap_m)
-        speed = None if speed_all is None else (speed_all if whole else speed_all[rows])
+        speed = None if speed_all is None else speed_all[rows]
         for cname, values in zip(c.channel_names, channel_values, strict=True):
-            v = values if whole else values[rows]
+            v = values[rows]
             new, lines = _channel_pieces(name, sid, cname, x, v, speed, units["speed"], falling, max_step_m)
             pieces += new
             warnings += lines
