@@ -20,8 +20,10 @@ machine's cores (``os.cpu_count()``), assuming the cases spread evenly over the 
 
 The parse figures time the whole reader path a user runs (``read_sections``: the file read by
 pyarrow, the columns and units found, the checks, the resampling) on a 50 km recording at 0.25 m
-in three spellings: plain, semicolons with decimal commas and km chainage, and a section column
-with two channels (per km of track, and per km of one channel).
+in four spellings: plain, semicolons with decimal commas and km chainage, a section column with
+two channels (per km of track, and per km of one channel), and columns aligned by runs of spaces
+(whitespace-delimited); best of ``--parse-repeat``, wall and CPU time, with the 1-minute load
+average before and after.
 """
 
 from __future__ import annotations
@@ -104,7 +106,7 @@ def _varying_figures(section, step_m: float, repeat: int, chunk_m: float) -> dic
 
 
 def _recording_texts(km: float, step: float) -> dict[str, str]:
-    """A ``km`` long recording at ``step`` in three spellings a user brings (seeded random values)."""
+    """A ``km`` long recording at ``step`` in four spellings a user brings (seeded random values)."""
     import numpy as np
 
     n = int(round(km * 1000 / step)) + 1
@@ -117,10 +119,12 @@ def _recording_texts(km: float, step: float) -> dict[str, str]:
     two = "\n".join(
         np.char.add(np.char.add(np.char.add(np.char.add("L1,", xs), ","), vs), np.char.add(",", vs))
     )
+    aligned = "\n".join(np.char.add(np.char.rjust(xs, 14), np.char.rjust(vs, 12)))
     return {
         "plain": "# position and one channel\nposition_m,irregularity_mm\n" + plain + "\n",
         "semicolon_decimal_comma_km": "Chainage [km];Irregularity_mm\n" + german + "\n",
         "section_two_channels": "section,position_m,left_mm,right_mm\n" + two + "\n",
+        "whitespace_aligned": f"{'Position [m]':>14}{'Level [mm]':>12}\n" + aligned + "\n",
     }
 
 
@@ -144,7 +148,7 @@ def _pyarrow_alone(path: str) -> None:
     pc.read_csv(path, read_options=opts, convert_options=pc.ConvertOptions(column_types=types))
 
 
-def parse_figures(km: float, step: float, repeat: int = 5) -> dict:
+def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
     """Parse time [ms per km] of the whole reader path (file -> resampled Sections), best of ``repeat``.
 
     Wall and CPU time of ``read_sections`` per km of track (and per km of one channel), and the
@@ -155,7 +159,8 @@ def parse_figures(km: float, step: float, repeat: int = 5) -> dict:
 
     from wrdyn.assess import read_sections
 
-    out = {"parse_km": km, "parse_step_m": step, "load_average_1min": os.getloadavg()[0]}
+    out = {"parse_km": km, "parse_step_m": step, "parse_repeat": repeat}
+    out["load_average_1min"] = os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
         for name, text in _recording_texts(km, step).items():
             path = os.path.join(tmp, f"{name}.csv")
@@ -170,6 +175,7 @@ def parse_figures(km: float, step: float, repeat: int = 5) -> dict:
                 wall, cpu = _best(lambda path=path: _pyarrow_alone(path), repeat)
                 out["parse_ms_per_km_pyarrow_alone"] = 1e3 * wall / km
                 out["parse_cpu_ms_per_km_pyarrow_alone"] = 1e3 * cpu / km
+    out["load_average_1min_after"] = os.getloadavg()[0]
     return out
 
 
@@ -188,18 +194,19 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3, help="runs of --compute, best taken (3)")
     ap.add_argument("--parse-km", type=float, default=50.0, help="length of the parse benchmark [km] (50)")
     ap.add_argument("--parse-only", action="store_true", help="only the parse figures")
+    ap.add_argument("--parse-repeat", type=int, default=9, help="runs of each parse, best taken (9)")
     args = ap.parse_args()
     speeds = [float(v) for v in args.speeds_kmh.split(",")]
     if args.compute:
         out = compute_figures(args.compute_km, args.step_m, speeds, args.repeat, args.chunk_m)
         print(json.dumps(out, indent=1))
         return
-    parsed = parse_figures(args.parse_km, 0.25)
+    parsed = parse_figures(args.parse_km, 0.25, args.parse_repeat)
     if args.parse_only:
         print(
             json.dumps(parsed, indent=1)
             if args.json
-            else "\n".join(f"{k:44s} {v:.4g}" for k, v in parsed.items())
+            else "\n".join(f"{k:56s} {v:.4g}" for k, v in parsed.items())
         )
         return
 

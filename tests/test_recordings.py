@@ -300,3 +300,20 @@ def test_one_column_cannot_have_two_roles(tmp_path, capsys):
     assert main(["profile", str(path), "--section-column", "1", "--speed-kmh", "100"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "column 1 (position_m)" in err[0]
+
+
+def test_collapse_whitespace_is_one_space_between_fields():
+    from wrdyn.excitations.csvtable import collapse_whitespace
+
+    def by_line(buf: bytes) -> bytes:  # the definition, line by line in Python
+        out = []
+        for line in buf.split(b"\n"):
+            cr = line.endswith(b"\r")
+            out.append(b" ".join(line.rstrip(b"\r").replace(b"\t", b" ").split()) + (b"\r" if cr else b""))
+        return b"\n".join(out)
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        buf = bytes(rng.choice(list(b"  \t\t\n\r1.-a"), size=int(rng.integers(0, 40))).tolist())
+        buf = buf.replace(b"\r", b"\r\n")  # a carriage return only before a line feed
+        assert collapse_whitespace(buf) == by_line(buf), buf

@@ -8,7 +8,7 @@ numbers are found by a scan of the lines that runs only when there is an error t
 
 Whitespace-delimited files (columns separated by runs of spaces or tabs, as track recording
 exports write them) are turned into single-space-delimited bytes first (:func:`collapse_whitespace`:
-``bytes.replace`` passes, every line break kept), then read by pyarrow in the same way.
+numpy passes over the bytes, every line break kept), then read by pyarrow in the same way.
 
 pyarrow runs on one thread (``use_threads=False``): ``wrdyn assess`` runs one task per core, and
 arrow's own thread pool is not one of the pools that the one-thread-per-task rule pins
@@ -23,6 +23,8 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+
+import numpy as np
 
 __all__ = [
     "NULLS",
@@ -83,19 +85,24 @@ def header_fields(text: str, delimiter: str) -> list[str]:
     return out
 
 
+_TAB_TO_SPACE = bytes.maketrans(b"\t", b" ")
+
+
 def collapse_whitespace(buf: bytes) -> bytes:
     """``buf`` with every run of spaces and tabs one space, none at the start or end of a line.
 
-    Line breaks are kept (line numbers stay those of the file). Each step is a ``bytes`` method
-    (C speed); halving the runs takes log2 of the longest run passes.
+    Line breaks are kept (line numbers stay those of the file). Two numpy passes over the bytes:
+    the first blank of each run is kept, then a blank beside a line break or at either end goes.
     """
-    buf = buf.replace(b"\t", b" ")
-    while b"  " in buf:
-        buf = buf.replace(b"  ", b" ")
-    for a, b in ((b"\n ", b"\n"), (b" \n", b"\n"), (b" \r", b"\r")):
-        buf = buf.replace(a, b)
-    buf = buf[1:] if buf.startswith(b" ") else buf
-    return buf[:-1] if buf.endswith(b" ") else buf
+    a = np.frombuffer(buf.translate(_TAB_TO_SPACE), np.uint8)
+    blank = a == 32
+    keep = np.ones(a.size, bool)
+    keep[1:] = ~(blank[1:] & blank[:-1])
+    b = a[keep]
+    drop = b == 32
+    brk = (b == 10) | (b == 13)
+    drop[1:-1] &= brk[:-2] | brk[2:]
+    return b[~drop].tobytes()
 
 
 #: Fields read as NaN (a gap) in a number column, as pyarrow's ``null_values``.

@@ -102,12 +102,33 @@ def uniform_samples(
         Name used in the error message.
     """
     rx, rv = raw_x, raw_values
-    h = float(np.median(np.diff(rx))) if step is None else step
+    h = _median_spacing(rx) if step is None else step
     n = math.floor((rx[-1] - rx[0]) / h * (1 + 1e-12)) + 1
     if n < 2:
         raise ValueError(f"{source}: step {h} m is longer than the profile ({rx[-1] - rx[0]} m)")
     grid = rx[0] + h * np.arange(n)
-    return grid, np.interp(grid, rx, rv)
+    return grid, _interp(grid, rx, rv)
+
+
+def _median_spacing(x: np.ndarray) -> float:
+    """``median(diff(x))``; where every spacing is the same, that one (no partition needed)."""
+    d = np.diff(x)
+    lo, hi = d.min(), d.max()
+    return float(lo) if lo == hi else float(np.median(d))
+
+
+def _interp(grid: np.ndarray, x: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``np.interp(grid, x, v)``, without its search where the grid is ``x`` itself.
+
+    There each value is the data at a node, which ``np.interp`` returns as is; the zeros are
+    still taken from ``np.interp`` so that even the sign of a zero is its result.
+    """
+    if grid.size != x.size or not np.array_equal(grid, x):
+        return np.interp(grid, x, v)
+    out = v.copy()
+    zeros = np.flatnonzero(v == 0.0)
+    out[zeros] = np.interp(grid[zeros], x, v)
+    return out
 
 
 def resample_uniform(
