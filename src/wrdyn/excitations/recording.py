@@ -153,6 +153,11 @@ def _sections(t: CsvTable, sec: int | None) -> list[tuple[str, np.ndarray | slic
     return [(ids[k], order[bounds[k] : bounds[k + 1]]) for k in range(len(ids))]
 
 
+def _first(mask: np.ndarray) -> int | None:
+    """Index of the first True of ``mask``, or None (both stop at the first True)."""
+    return int(np.argmax(mask)) if mask.any() else None
+
+
 def _n_rows(rows: np.ndarray | slice) -> int:
     return rows.stop - rows.start if isinstance(rows, slice) else rows.size
 
@@ -289,21 +294,21 @@ def read_recording(
     t = read_columns(t, numeric, [sec] if sec is not None else [])
     x_scale = LENGTH_UNITS[units["chainage"]]
     x_all = t.columns[pos] * x_scale if x_scale != 1.0 else t.columns[pos]
-    bad = np.flatnonzero(~np.isfinite(x_all))
-    if bad.size:
-        raise t.error(int(bad[0]), "position: expected a finite number")
+    bad = _first(~np.isfinite(x_all))
+    if bad is not None:
+        raise t.error(bad, "position: expected a finite number")
     speed_all = None
     if spd is not None:
         speed_all = t.columns[spd]
-        bad = np.flatnonzero(~(speed_all > 0) | np.isinf(speed_all))
-        if bad.size:
-            raise t.error(int(bad[0]), f"speed must be a number > 0, got {t.columns[spd][bad[0]]!r}")
+        bad = _first(~(speed_all > 0) | np.isinf(speed_all))
+        if bad is not None:
+            raise t.error(bad, f"speed must be a number > 0, got {t.columns[spd][bad]!r}")
     scale = LENGTH_UNITS[units["irregularity"]]
     channel_values = [t.columns[i] * scale if scale != 1.0 else t.columns[i] for i in chans]
     for v in channel_values:
-        bad = np.flatnonzero(np.isinf(v))
-        if bad.size:
-            raise t.error(int(bad[0]), f"irregularity value {v[bad[0]]!r} is not finite")
+        bad = _first(np.isinf(v))
+        if bad is not None:
+            raise t.error(bad, f"irregularity value {v[bad]!r} is not finite")
     pieces, warnings = [], []
     for sid, rows in _sections(t, sec):  # rows: a slice (a view, no copy) or an index array
         where = f"section {sid}: " if sec is not None else ""
