@@ -218,6 +218,24 @@ def test_whitespace_delimited_export_reads_like_the_csv(tmp_path):
     assert len(warnings) == 1 and "channel left: gap (no data)" in warnings[0]
 
 
+def test_whitespace_with_decimal_commas(tmp_path):
+    # Under a header with blanks and no comma, commas in the data are decimal commas; without a
+    # header the commas would be taken for delimiters: then --delimiter whitespace says it.
+    pairs = zip(X.tolist(), MM.tolist(), strict=True)
+    nums = [(repr(a / 1000).replace(".", ","), repr(b).replace(".", ",")) for a, b in pairs]
+    body = _aligned(nums, (24, 24))
+    ref = read_sections(_write(tmp_path, "ref.csv", "x_km;z_mm\n" + "".join(f"{a};{b}\n" for a, b in nums)))
+    p = _write(tmp_path, "dc.txt", "   Chainage [km]   Level [mm]\n" + body)
+    rec = read_recording(p)
+    assert (rec.delimiter, rec.decimal) == ("whitespace", ",")
+    assert np.array_equal(read_sections(p)[0].values, ref[0].values)
+    bare = _write(tmp_path, "bare.txt", body)
+    with pytest.raises(RecordingError):
+        read_recording(bare, RecordingFormat(unit="mm", chainage_unit="km"))
+    fmt = RecordingFormat(delimiter="whitespace", unit="mm", chainage_unit="km")
+    assert np.array_equal(read_sections(bare, fmt=fmt)[0].values, ref[0].values)
+
+
 def test_whitespace_delimiter_given(tmp_path, capsys):
     # A tab in the first line reads as tab-delimited (an empty field between two tabs is a gap)
     # unless --delimiter whitespace is given: then runs of tabs and spaces are one delimiter.

@@ -62,7 +62,8 @@ class RecordingFormat:
     Attributes
     ----------
     delimiter : str, optional
-        Field delimiter (default: ``;`` or tab where the first line has one, else ``,``).
+        Field delimiter: ``,`` ``;`` tab ``|`` or ``"whitespace"`` (runs of spaces and tabs); default
+        guessed (:func:`wrdyn.excitations.csvtable.detect_format`).
     decimal : {".", ","}, optional
         Decimal mark (default: ``,`` where the delimiter is not a comma and the data hold commas).
     position, section, speed : str or int, optional

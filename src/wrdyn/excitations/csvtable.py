@@ -122,9 +122,9 @@ def detect_format(lines: Sequence[str], delimiter: str | None, decimal: str | No
     """``(delimiter, decimal mark)``: the given ones, else guessed from the first lines.
 
     The delimiter is ``;`` or a tab where the first line has one; else whitespace (runs of spaces
-    and tabs, :data:`WHITESPACE`) where no line holds a ``,`` or ``;`` and one holds a space
-    between fields; else ``,``. The decimal mark is ``,`` where the delimiter is not a comma and a data
-    line holds a comma, else ``.``.
+    and tabs, :data:`WHITESPACE`) where the first line has spaces between fields and no comma, and
+    either no line holds a ``,`` or ``;`` or the first line is a header; else ``,``. The decimal
+    mark is ``,`` where the delimiter is not a comma and a data line holds a comma, else ``.``.
     """
     first = lines[0] if lines else ""
     if delimiter is None:
@@ -135,11 +135,18 @@ def detect_format(lines: Sequence[str], delimiter: str | None, decimal: str | No
 
 
 def _comma_or_whitespace(lines: Sequence[str]) -> str:
-    """``WHITESPACE`` where no line holds a ``,`` or ``;`` and one holds a space or tab between
-    fields, else ``,`` (the first line has no tab here: that would be a tab-delimited file)."""
+    """``WHITESPACE`` or ``,`` for lines whose first has no ``;`` or tab.
+
+    Whitespace where the first line has a blank between fields and no comma, and either no line
+    holds a ``,`` or ``;`` or the first line is a header (then a comma in the data is a decimal
+    comma: ``Chainage [km]   Level [mm]`` over ``12,50025   1,3``); else ``,``.
+    """
+    first = lines[0].strip() if lines else ""
+    if "," in first or not any(c in first for c in " \t"):
+        return ","
     marks = any(c in ln for ln in lines for c in ",;")
-    spaced = any(" " in ln.strip() or "\t" in ln.strip() for ln in lines)
-    return WHITESPACE if spaced and not marks else ","
+    header = any(_to_float(f, ".") is None for f in first.split())
+    return WHITESPACE if header or not marks else ","
 
 
 def _head(buf: bytes, name: str, count: int) -> list[tuple[int, int, str]]:

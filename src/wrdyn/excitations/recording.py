@@ -1,7 +1,8 @@
 """Track recordings: the one reader of measured irregularity files, for ``wrdyn profile``,
 ``wrdyn assess`` and the Python API.
 
-A recording is a CSV file (pyarrow's reader, :mod:`.csvtable`) with one row per sample. Its
+A recording is a CSV file, or columns separated by runs of spaces (pyarrow's reader,
+:mod:`.csvtable`), with one row per sample. Its
 columns are found by name in the header, or given by name or 1-based position
 (:class:`RecordingFormat`):
 
