@@ -335,3 +335,22 @@ def test_collapse_whitespace_is_one_space_between_fields():
         buf = bytes(rng.choice(list(b"  \t\t\n\r1.-a"), size=int(rng.integers(0, 40))).tolist())
         buf = buf.replace(b"\r", b"\r\n")  # a carriage return only before a line feed
         assert collapse_whitespace(buf) == by_line(buf), buf
+
+
+def test_a_file_of_several_pyarrow_blocks_reads_as_one(tmp_path, monkeypatch):
+    # Beyond MAX_BLOCK_BYTES pyarrow parses the file in blocks: each has its own dictionary of
+    # section ids, unified before the chunks are joined; the pieces are those of one block.
+    import os
+
+    from wrdyn.excitations import csvtable
+
+    rows = [f"{s},{i * 0.25:.2f},{i % 11 * 0.1:.3f}\n" for s in "ABC" for i in range(25000)]
+    p = _write(tmp_path, "blocks.csv", "section,position_m,irregularity_mm\n" + "".join(rows))
+    assert 1 << 20 < os.path.getsize(p) < 2 << 20
+    one = read_recording(p)
+    monkeypatch.setattr(csvtable, "MAX_BLOCK_BYTES", 1)  # 1 MiB blocks: this file is 2 of them
+    two = read_recording(p)
+    assert [q.section for q in two.pieces] == ["A", "B", "C"]
+    for a, b in zip(one.pieces, two.pieces, strict=True):
+        assert a.section == b.section and np.array_equal(a.values_m, b.values_m)
+        assert np.array_equal(a.position_m, b.position_m)
