@@ -138,14 +138,19 @@ def _best(fn, repeat: int) -> tuple[float, float]:
     return wall, cpu
 
 
-def _pyarrow_alone(path: str, threads: bool = False) -> None:
-    """The floor: pyarrow's CSV reader on the same file, two float columns, nothing else
+def _pyarrow_alone(path: str, threads: bool = False, two_channels: bool = False) -> None:
+    """The floor: pyarrow's CSV reader on the same file, its columns typed, nothing else
     (``threads``: arrow's own thread pool, which the reader does not use)."""
     import pyarrow as pa
     import pyarrow.csv as pc
 
-    types = {"position_m": pa.float64(), "irregularity_mm": pa.float64()}
-    opts = pc.ReadOptions(skip_rows=1, use_threads=threads)
+    if two_channels:  # the section-column file: the ids as a dictionary, as the reader reads them
+        types = {"section": pa.dictionary(pa.int32(), pa.string())}
+        types |= {k: pa.float64() for k in ("position_m", "left_mm", "right_mm")}
+        opts = pc.ReadOptions(use_threads=threads)
+    else:
+        types = {"position_m": pa.float64(), "irregularity_mm": pa.float64()}
+        opts = pc.ReadOptions(skip_rows=1, use_threads=threads)
     pc.read_csv(path, read_options=opts, convert_options=pc.ConvertOptions(column_types=types))
 
 
@@ -153,7 +158,8 @@ def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
     """Parse time [ms per km] of the whole reader path (file -> resampled Sections), best of ``repeat``.
 
     Wall and CPU time of ``read_sections`` per km of track (and per km of one channel), and the
-    floor: pyarrow alone on the plain file, on one thread (as the reader) and on arrow's pool.
+    floor: pyarrow alone on the plain file, on one thread (as the reader) and on arrow's pool,
+    and on the section-column file (one thread).
     """
     import os
     import tempfile
@@ -179,6 +185,10 @@ def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
                 wall, cpu = _best(lambda path=path: _pyarrow_alone(path, threads=True), repeat)
                 out["parse_ms_per_km_pyarrow_alone_threads"] = 1e3 * wall / km
                 out["parse_cpu_ms_per_km_pyarrow_alone_threads"] = 1e3 * cpu / km
+            if name == "section_two_channels":
+                wall, cpu = _best(lambda path=path: _pyarrow_alone(path, two_channels=True), repeat)
+                out["parse_ms_per_km_pyarrow_alone_section_two_channels"] = 1e3 * wall / km
+                out["parse_cpu_ms_per_km_pyarrow_alone_section_two_channels"] = 1e3 * cpu / km
     out["load_average_1min_after"] = os.getloadavg()[0]
     return out
 
