@@ -216,6 +216,9 @@ def test_whitespace_delimited_export_reads_like_the_csv(tmp_path):
     for a, b in zip(got, ref, strict=True):  # the same floats as the comma-separated file
         assert np.array_equal(a.values, b.values) and (a.x0_m, a.step_m, a.gaps) == (b.x0_m, b.step_m, b.gaps)
     assert len(warnings) == 1 and "channel left: gap (no data)" in warnings[0]
+    empty = _write(tmp_path, "empty.txt", "# no data yet\n  Chainage [km]   Left [mm]\n\n")
+    with pytest.raises(RecordingError, match=r"empty.txt: need at least 2 data lines, found 0$"):
+        read_recording(empty)
 
 
 def test_whitespace_with_decimal_commas(tmp_path):

@@ -354,6 +354,8 @@ def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence
         parsed = None
     if parsed is None or bad:
         exc = _diagnose(table, numeric)
+        if exc is None and not any(ln.strip() for ln in table.body_lines()):
+            exc = RecordingError(f"{table.name}: need at least 2 data lines, found 0")
         raise exc if exc is not None else RecordingError(f"{table.name}: not a CSV table pyarrow can read")
     if text_columns and parsed.column(names[text_columns[0]]).num_chunks > 1:
         parsed = parsed.unify_dictionaries()  # one dictionary for all blocks before joining them
