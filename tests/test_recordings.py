@@ -177,6 +177,9 @@ def test_speed_column(tmp_path, capsys):
         ("x,y,w\n0,0,0\n", 1, "no irregularity column"),
         ("x,y,z\n0,0\n", 2, "expected 3 fields, got 2 fields"),
         ("position_km,irregularity_mm\n0,0\n,1\n", 3, "position: expected a finite number"),
+        # whitespace-delimited: the line of the file, not of the collapsed bytes pyarrow reads
+        ("  x [m]   z [mm]\n  0.0   1.0\n\n  0.5   1.x  # c\n", 4, "expected 2 numbers, got '1.x'"),
+        ("  x [m]   z [mm]\n  0.0   1.0\n  0.5\n", 3, "expected 2 numbers, got 1 fields"),
     ],
 )
 def test_bad_rows_are_named_by_line(tmp_path, text, line, fragment):
@@ -184,6 +187,74 @@ def test_bad_rows_are_named_by_line(tmp_path, text, line, fragment):
     with pytest.raises(RecordingError) as exc:
         read_recording(p)
     assert str(exc.value).startswith(f"{p} line {line}: ") and fragment in str(exc.value)
+
+
+def _aligned(rows, widths=(24, 24, 24), sep="  ") -> str:
+    """Rows as a recording car exports them: right-aligned columns, runs of spaces between."""
+    return "".join(sep.join(f"{f:>{w}}" for f, w in zip(r, widths, strict=True)) + "\n" for r in rows)
+
+
+def test_whitespace_delimited_export_reads_like_the_csv(tmp_path):
+    # Columns aligned by runs of spaces, leading spaces, units in brackets, chainage in km, a NaN
+    # gap, a comment after the data, CRLF line ends: the delimiter is guessed (no , or ;).
+    left, right = MM.copy(), -0.5 * MM
+    left[100:110] = np.nan
+    cols = zip(X.tolist(), left.tolist(), right.tolist(), strict=True)
+    nums = [(repr(a / 1000), repr(b), repr(c)) for a, b, c in cols]
+    text = "# recording car export\n" + _aligned([("Chainage [km]", "Left [mm]", "Right [mm]"), *nums])
+    text = text.replace("\n", " # end\r\n", 1 + 7).replace(" # end\r\n", "\r\n", 2)
+    ws = _write(tmp_path, "car.txt", text)
+    csv = "chainage_km,left_mm,right_mm\n" + "".join(f"{a},{b},{c}\n" for a, b, c in nums)
+    ref = read_sections(_write(tmp_path, "car.csv", csv))
+    rec = read_recording(ws)
+    assert (rec.delimiter, rec.decimal, rec.units) == ("whitespace", ".", rec.units | {"chainage": "km"})
+    assert list(rec.columns.values()) == ["Chainage [km]", "Left [mm]", "Right [mm]"]
+    warnings = []
+    got = read_sections(ws, on_warning=warnings.append)
+    pieces = [(s.channel, s.piece, s.n_points) for s in got]
+    assert pieces == [("left", 0, 100), ("left", 1, 491), ("right", 0, 601)]
+    for a, b in zip(got, ref, strict=True):  # the same floats as the comma-separated file
+        assert np.array_equal(a.values, b.values) and (a.x0_m, a.step_m, a.gaps) == (b.x0_m, b.step_m, b.gaps)
+    assert len(warnings) == 1 and "channel left: gap (no data)" in warnings[0]
+    empty = _write(tmp_path, "empty.txt", "# no data yet\n  Chainage [km]   Left [mm]\n\n")
+    with pytest.raises(RecordingError, match=r"empty.txt: need at least 2 data lines, found 0$"):
+        read_recording(empty)
+
+
+def test_whitespace_with_decimal_commas(tmp_path):
+    # Under a header with blanks and no comma, commas in the data are decimal commas; without a
+    # header the commas would be taken for delimiters: then --delimiter whitespace says it.
+    pairs = zip(X.tolist(), MM.tolist(), strict=True)
+    nums = [(repr(a / 1000).replace(".", ","), repr(b).replace(".", ",")) for a, b in pairs]
+    body = _aligned(nums, (24, 24))
+    ref = read_sections(_write(tmp_path, "ref.csv", "x_km;z_mm\n" + "".join(f"{a};{b}\n" for a, b in nums)))
+    p = _write(tmp_path, "dc.txt", "   Chainage [km]   Level [mm]\n" + body)
+    rec = read_recording(p)
+    assert (rec.delimiter, rec.decimal) == ("whitespace", ",")
+    assert np.array_equal(read_sections(p)[0].values, ref[0].values)
+    bare = _write(tmp_path, "bare.txt", body)
+    with pytest.raises(RecordingError):
+        read_recording(bare, RecordingFormat(unit="mm", chainage_unit="km"))
+    fmt = RecordingFormat(delimiter="whitespace", unit="mm", chainage_unit="km")
+    assert np.array_equal(read_sections(bare, fmt=fmt)[0].values, ref[0].values)
+
+
+def test_whitespace_delimiter_given(tmp_path, capsys):
+    # A tab in the first line reads as tab-delimited (an empty field between two tabs is a gap)
+    # unless --delimiter whitespace is given: then runs of tabs and spaces are one delimiter.
+    nums = [(repr(a), repr(b)) for a, b in zip(X.tolist(), MM.tolist(), strict=True)]
+    p = _write(tmp_path, "mixed.txt", "position_m\tirregularity_mm\n" + _aligned(nums, (10, 24), "\t \t"))
+    ref = read_sections(_plain(tmp_path))
+    with pytest.raises(RecordingError, match="line 2: expected 2 numbers, got 3 fields"):
+        read_recording(p)
+    (sec,) = read_sections(p, fmt=RecordingFormat(delimiter="whitespace"))
+    assert np.array_equal(sec.values, ref[0].values)
+    cases = _profile_json(p, "--delimiter", "whitespace", "--speed-kmh", "100")
+    assert cases[0]["max_force_N"] == _profile_json(_plain(tmp_path), "--speed-kmh", "100")[0]["max_force_N"]
+    capsys.readouterr()
+    assert main(["profile", p, "--delimiter", "spaces"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "--delimiter: expected one of , ; tab | whitespace" in err
 
 
 def test_columns_by_position_in_a_headerless_file(tmp_path):
@@ -250,3 +321,39 @@ def test_one_column_cannot_have_two_roles(tmp_path, capsys):
     assert main(["profile", str(path), "--section-column", "1", "--speed-kmh", "100"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "column 1 (position_m)" in err[0]
+
+
+def test_collapse_whitespace_is_one_space_between_fields():
+    from wrdyn.excitations.csvtable import collapse_whitespace
+
+    def by_line(buf: bytes) -> bytes:  # the definition, line by line in Python
+        out = []
+        for line in buf.split(b"\n"):
+            cr = line.endswith(b"\r")
+            out.append(b" ".join(line.rstrip(b"\r").replace(b"\t", b" ").split()) + (b"\r" if cr else b""))
+        return b"\n".join(out)
+
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        buf = bytes(rng.choice(list(b"  \t\t\n\r1.-a"), size=int(rng.integers(0, 40))).tolist())
+        buf = buf.replace(b"\r", b"\r\n")  # a carriage return only before a line feed
+        assert collapse_whitespace(buf) == by_line(buf), buf
+
+
+def test_a_file_of_several_pyarrow_blocks_reads_as_one(tmp_path, monkeypatch):
+    # Beyond MAX_BLOCK_BYTES pyarrow parses the file in blocks: each has its own dictionary of
+    # section ids, unified before the chunks are joined; the pieces are those of one block.
+    import os
+
+    from wrdyn.excitations import csvtable
+
+    rows = [f"{s},{i * 0.25:.2f},{i % 11 * 0.1:.3f}\n" for s in "ABC" for i in range(25000)]
+    p = _write(tmp_path, "blocks.csv", "section,position_m,irregularity_mm\n" + "".join(rows))
+    assert 1 << 20 < os.path.getsize(p) < 2 << 20
+    one = read_recording(p)
+    monkeypatch.setattr(csvtable, "MAX_BLOCK_BYTES", 1)  # 1 MiB blocks: this file is 2 of them
+    two = read_recording(p)
+    assert [q.section for q in two.pieces] == ["A", "B", "C"]
+    for a, b in zip(one.pieces, two.pieces, strict=True):
+        assert a.section == b.section and np.array_equal(a.values_m, b.values_m)
+        assert np.array_equal(a.position_m, b.position_m)
