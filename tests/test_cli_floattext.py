@@ -1,4 +1,4 @@
-"""The writer's float text (``cli/floattext.py``) is Python's ``repr``, byte for byte."""
+"""The writer's float text (``cli/floattext.py``) is Python's ``repr``, byte for byte, between spaces."""
 
 from __future__ import annotations
 
@@ -62,7 +62,9 @@ def test_ties_and_halfway_digits_are_left_to_repr():
 
 
 def test_words_hold_the_bytes_in_order():
-    words = repr_words(np.array([-0.25, 123.0]))
-    assert words.shape == (WORDS, 2) and words.dtype == np.uint32
-    text = np.ascontiguousarray(words.T).view(np.uint8)
-    assert [bytes(row[row != 0]) for row in text] == [b"-0.25", b"123.0"]
+    words = repr_words(np.array([-0.25, 123.0, -1234.5678, -12345.5, 1e-5]))
+    assert words.shape == (5, WORDS) and words.dtype == np.uint32
+    text = [bytes(row) for row in words.view(np.uint8)]
+    assert [t.strip() for t in text] == [b"-0.25", b"123.0", b"-1234.5678", b"-12345.5", b"1e-05"]
+    assert {t.index(b".") for t in text[:4]} == {16}  # the point in one place: columns line up
+    assert all(len(t) == 4 * WORDS and b" " not in t.strip() for t in text)  # spaces only around it

@@ -8,6 +8,7 @@ import csv
 import io
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -26,6 +27,12 @@ def _strict(text: str):
         raise AssertionError(f"non-strict JSON token {token}")
 
     return json.loads(text, parse_constant=refuse)
+
+
+def _compact(text: str) -> list[str]:
+    """The lines of ``text`` without the whitespace between JSON tokens (strings kept as they are)."""
+    token = re.compile(r'("(?:[^"\\]|\\.)*")|[ \t]+')
+    return [token.sub(lambda m: m.group(1) or "", line) for line in text.splitlines()]
 
 
 def _run(argv: list[str]) -> tuple[int, str]:
@@ -61,22 +68,28 @@ def test_json_and_a_different_format_conflict():
 
 @pytest.mark.parametrize("fmt", ["json", "jsonl", "csv", None])
 def test_streamed_columns_equal_the_per_case_rows(fmt):
-    """The columnar path gives the text the per-case path gives (json.dumps, csv, the table)."""
+    """The columnar path gives the text the per-case path gives: csv and the table byte for byte;
+    json and jsonl the same lines, each the same tokens (json.dumps's, floats as ``repr``) once the
+    whitespace between tokens is removed (the columns pad their numbers with spaces)."""
     args = argparse.Namespace(json=False, format=fmt)
     n = 1500  # past the 1000 rows on which the table sizes its columns
     kmh = np.linspace(1.0, 300.0, n)
     ms = np.linspace(1e6, 2e8, n) / 3.0
-    const = {"model": "m", "zeta": 0.1, "f_max_Hz": "inf", "flag": True, "n": 3}
-    order = ["model", "zeta", "speed_kmh", "f_max_Hz", "flag", "mean_square_force_N2", "n"]
+    low = -kmh / 7e3  # negative, below 1 and some in exponent form
+    const = {"model": "m", "zeta": 0.1, "f_max_Hz": "inf", "flag": True, "n": 3, "why": "a b, c: d"}
+    order = ["model", "zeta", "speed_kmh", "f_max_Hz", "flag", "mean_square_force_N2", "n", "low", "why"]
     a, b = io.StringIO(), io.StringIO()
     with CaseWriter(args, out=a) as w:
-        w.columns(const, {"speed_kmh": kmh[:400], "mean_square_force_N2": ms[:400]}, order)
-        w.columns(const, {"speed_kmh": kmh[400:], "mean_square_force_N2": ms[400:]}, order)
+        w.columns(const, {"speed_kmh": kmh[:400], "mean_square_force_N2": ms[:400], "low": low[:400]}, order)
+        w.columns(const, {"speed_kmh": kmh[400:], "mean_square_force_N2": ms[400:], "low": low[400:]}, order)
     with CaseWriter(args, out=b) as w:
-        for k, m in zip(kmh.tolist(), ms.tolist(), strict=True):
-            varying = {"speed_kmh": k, "mean_square_force_N2": m}
+        for k, m, x in zip(kmh.tolist(), ms.tolist(), low.tolist(), strict=True):
+            varying = {"speed_kmh": k, "mean_square_force_N2": m, "low": x}
             w.row({key: varying.get(key, const.get(key)) for key in order})
-    assert a.getvalue() == b.getvalue()
+    if fmt in ("json", "jsonl"):
+        assert _compact(a.getvalue()) == _compact(b.getvalue()) and a.getvalue() != b.getvalue()
+    else:
+        assert a.getvalue() == b.getvalue()
     if fmt == "json":
         cases = _strict(a.getvalue())["cases"]
         assert [c["speed_kmh"] for c in cases] == kmh.tolist() and list(cases[0]) == order

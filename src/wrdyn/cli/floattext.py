@@ -8,15 +8,18 @@ A large sweep's writer spends most of its time turning floats into text (``repr`
   n = 16 ... 1 digits the nearest n-digit decimal (``D17`` rounded, corrected by ``y - D17``);
   the fewest digits whose distance to x is below half the spacing of x (it reads back as x)
   win, as in ``repr``;
-- the text: positional notation (``repr``'s for ``1e-4 <= |x| < 1e16``) on fixed columns: a
-  sign word, four words of 4 characters for the integer places 10**15 ... 10**0, the point, five
-  words for the places 10**-1 ... 10**-20, each word looked up in a table of 4-digit groups
-  (the digits before the first or after the last shown are NUL bytes, dropped by the writer).
+- the text: positional notation (``repr``'s for ``1e-4 <= |x| < 1e16``) on fixed columns: four
+  words of 4 characters for the sign and the integer places 10**15 ... 10**0 (right-aligned,
+  the sign right before the first digit), a word for the point and the places 10**-1 ...
+  10**-3, five words for the places 10**-4 ... 10**-20, each word looked up in a table of digit
+  groups. Where no character goes there is a space: before the number or after it, never inside
+  it, so a column of words is JSON as it stands (the spaces are whitespace between tokens) and
+  the writer needs no pass to remove them.
 
 A value whose decision lies within the long double's rounding error (a tie, a distance at the
 half spacing), a power of two (its spacing below is half that above), zero, and a value
 outside ``[1e-4, 1e15)`` (from 1e16 and below 1e-4 ``repr`` writes an exponent) go through
-``repr`` itself (about 1 % of the values of a sweep), and so does everything where
+``repr`` itself (about 1 % of the values of a sweep; placed by :func:`_aligned`), and so does everything where
 ``long double`` has no 64-bit mantissa. ``tests/test_cli_floattext.py`` compares the result
 with ``repr`` on every kind of value (a development run on 8,000,000 values of the kinds a sweep
 writes, a tenth of them negative: no difference).
@@ -28,8 +31,9 @@ import numpy as np
 
 __all__ = ["WORDS", "repr_words", "reprs"]
 
-WORDS = 11  # uint32 words (4 bytes each) a value: sign, 4 integer, point, 5 fraction
-_CHUNK = 8192  # values converted at once
+WORDS = 10  # uint32 words (4 bytes each) a value: 4 sign and integer, point and 3 places, 5 fraction
+_FALLBACK_WORD = 3  # where the text of a value formatted by repr itself starts
+_CHUNK = 16384  # values converted at once (its temporaries, 128 KiB each, stay in L2)
 _LD = np.longdouble
 _EXACT = np.finfo(_LD).nmant >= 63  # an x87 80-bit long double (or wider)
 _TOL = 0.01  # units of the 17th digit; the long double's rounding error of y is below 0.004
@@ -40,15 +44,15 @@ _P10_F = 10.0 ** np.arange(23)  # exact in float64
 
 def reprs(values: np.ndarray) -> list[str]:
     """``[repr(float(v)) for v in values]``, computed by :func:`repr_words`."""
-    rows = np.ascontiguousarray(repr_words(values).T).view(f"S{4 * WORDS}").ravel()
-    return [b.replace(b"\0", b"").decode("ascii") for b in rows.tolist()]
+    rows = repr_words(values).view(f"S{4 * WORDS}").ravel()
+    return [b.decode("ascii").strip() for b in rows.tolist()]
 
 
 def repr_words(values: np.ndarray) -> np.ndarray:
-    """``repr`` of each value as ``WORDS`` uint32 words of ASCII bytes; NUL (0) bytes are no character.
+    """``repr`` of each value as ``WORDS`` uint32 words of ASCII bytes, padded with spaces.
 
-    Row ``j`` holds word ``j`` of every value: the text of value ``i`` is the bytes of
-    ``words[:, i]`` (in memory order) without their NULs, which may lie anywhere.
+    Row ``i`` holds value ``i``: its bytes (in memory order) are the text of the value with
+    spaces before and after it, none inside it.
 
     Parameters
     ----------
@@ -58,16 +62,22 @@ def repr_words(values: np.ndarray) -> np.ndarray:
     Returns
     -------
     numpy.ndarray
-        uint32, shape ``(WORDS, values.size)``.
+        uint32, shape ``(values.size, WORDS)``, C order.
     """
     x = np.asarray(values, dtype=float).reshape(-1)
-    if x.size > _CHUNK:  # its temporaries stay in the cache
-        return np.concatenate([repr_words(x[i : i + _CHUNK]) for i in range(0, x.size, _CHUNK)], axis=1)
+    out = np.empty((x.size, WORDS), dtype=np.uint32)
+    for i in range(0, x.size, _CHUNK):  # the temporaries of a chunk stay in the cache
+        out[i : i + _CHUNK] = _chunk_words(x[i : i + _CHUNK]).T
+    return out
+
+
+def _chunk_words(x: np.ndarray) -> np.ndarray:
+    """The words of :func:`repr_words`, shape ``(WORDS, x.size)`` (a row a word)."""
     a = np.abs(x)
     fast = (a >= 1e-4) & (a < 1e15) & ((x.view(np.uint64) & np.uint64((1 << 52) - 1)) != 0)
     if not _EXACT:
         fast[:] = False
-    words = np.zeros((WORDS, x.size), dtype=np.uint32)
+    words = np.full((WORDS, x.size), SPACES, dtype=np.uint32)
     if fast.all():
         digits, e, ndig, sure = _shortest_digits(a)
         _positional(words, digits, e, ndig, x < 0)
@@ -75,16 +85,23 @@ def repr_words(values: np.ndarray) -> np.ndarray:
     elif fast.any():
         idx = np.flatnonzero(fast)
         digits, e, ndig, sure = _shortest_digits(a[idx])
-        part = np.zeros((WORDS, idx.size), dtype=np.uint32)
+        part = np.full((WORDS, idx.size), SPACES, dtype=np.uint32)
         _positional(part, digits, e, ndig, x[idx] < 0)
         words[:, idx] = part
         fast[idx[~sure]] = False
     rest = np.flatnonzero(~fast)  # the few values the long double cannot decide, and the others
     if rest.size:
-        texts = [repr(v).encode("ascii") for v in x[rest].tolist()]
-        fallback = np.array(texts, dtype=f"S{4 * WORDS}").view(np.uint32).reshape(rest.size, WORDS)
-        words[:, rest] = fallback.T
+        texts = [_aligned(repr(v)) for v in x[rest].tolist()]
+        words[:, rest] = np.array(texts, dtype=f"S{4 * WORDS}").view(np.uint32).reshape(rest.size, -1).T
     return words
+
+
+def _aligned(text: str) -> bytes:
+    """``repr`` text in the words of the layout: the point where the fast path puts it (byte 16),
+    an exponent form from word 3; spaces around it."""
+    point = text.find(".")
+    before = 16 - point if point >= 0 and "e" not in text else 4 * _FALLBACK_WORD
+    return (" " * before + text).ljust(4 * WORDS).encode("ascii")
 
 
 def _shortest_digits(a: np.ndarray):
@@ -146,65 +163,96 @@ def _candidates(n: int, high, high_f, low, frac):
 
 
 def _positional(words, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
-    """Write the positional text of ``digits * 10**(e - ndig + 1)`` into ``words`` (zeros)."""
+    """Write the positional text of ``digits * 10**(e - ndig + 1)`` into ``words`` (spaces)."""
     low = e - ndig + 1  # the place of the last digit
     k = np.clip(-low, 0, 20)  # the places after the point
     scale = _P10_INT[np.minimum(np.abs(low), 18)]
     whole = np.where(low >= 0, digits * scale, digits // scale)  # below 10**15
-    words[0] = np.where(negative, _MINUS, 0)
-    _integer_words(words, whole.astype(float), np.maximum(e, 0))
-    words[5] = _POINT
+    shown = np.maximum(e, 0)  # the highest integer place written ("0" below 1)
+    _integer_words(words, whole.astype(float), shown)
+    if negative.any():
+        _minus(words, np.flatnonzero(negative), shown[negative])
     _fraction_words(words, np.where(low < 0, digits - whole * scale, 0), k)
 
 
 def _integer_words(words, whole: np.ndarray, shown: np.ndarray) -> None:
-    """Words 1-4: places 15 ... 0 of ``whole`` (float64, exact), the places above ``shown`` NUL."""
-    above = None  # floor(whole / 10**(last + 4)), from the word above
+    """Words 0-3: places 15 ... 0 of ``whole`` (float64, exact), the places above ``shown`` spaces."""
     for j in range(4):
-        last = 12 - 4 * j  # the lowest place of word 1 + j
+        last = 12 - 4 * j  # the lowest place of word j
         if shown.max() < last:
             continue
-        here = np.floor(whole / _P10_F[last])  # exact: the quotient's fraction is >= 1e-15 of it
-        quad = here if above is None else here - 10_000 * above
-        above = here
+        quad = np.floor(whole / _P10_F[last]) % 10_000  # exact: whole < 10**15
         count = np.clip(shown - last + 1, 0, 4)  # the last `count` digits of the word are shown
-        words[1 + j] = _INTEGER[quad.astype(np.intp) + 10_000 * count]
+        words[j] = _INTEGER[quad.astype(np.intp) + 10_000 * count]
+
+
+def _minus(words, idx: np.ndarray, shown: np.ndarray) -> None:
+    """The sign of the values ``idx``: the byte right before the first digit, in its word or
+    (a word of four digits) as the last byte of the word above."""
+    j = (15 - shown) // 4  # the word of the first digit (shown <= 14: a value below 10**15)
+    count = shown - (12 - 4 * j) + 1  # its digits, right-aligned
+    full = count == 4
+    shift = (8 * (3 - np.minimum(count, 3))).astype(np.uint32)  # little endian: byte b at bits 8b
+    lead = words[j, idx]
+    words[j, idx] = np.where(full, lead, (lead & ~(np.uint32(0xFF) << shift)) | (_MINUS_BYTE << shift))
+    words[j[full] - 1, idx[full]] = (SPACES & np.uint32(0x00FFFFFF)) | (_MINUS_BYTE << np.uint32(24))
 
 
 def _fraction_words(words, fraction: np.ndarray, places: np.ndarray) -> None:
-    """Words 6-10: places -1 ... -20 of ``fraction`` (int64 with ``places`` digits after the point)."""
+    """Words 4-9: the point and places -1 ... -20 of ``fraction`` (int64, ``places`` after the point).
+
+    Word 4 is ``.`` and places -1 ... -3, words 5-8 four places each, word 9 place -20; the
+    places after the last shown are spaces (JSON whitespace after the number)."""
     deepest = int(places.max(initial=0))
-    if deepest > 8:  # places -1 ... -8 and -9 ... -20 apart, each exact in float64
-        more = places > 8
-        scale = _P10_INT[np.abs(places - 8)]
-        first = np.where(more, fraction // scale, fraction * scale)
-        rest = np.where(more, fraction - first * scale, 0).astype(float) * _P10_F[np.clip(20 - places, 0, 12)]
-        parts = [(first.astype(float), 8, 0), (rest, 12, 8)]
-    else:
-        parts = [(fraction.astype(float) * _P10_F[8 - places], 8, 0)]
+    more = places > 7
+    scale = _P10_INT[np.abs(places - 7)]
+    first = np.where(more, fraction // scale, fraction * scale)  # places -1 ... -7, below 10**7
+    rest = np.where(more, fraction - first * scale, 0).astype(float) * _P10_F[np.clip(20 - places, 0, 13)]
+    first = first.astype(float)  # exact
     shown = np.maximum(places, 1)  # the deepest place written ("0" for an integer)
-    for value, width, skip in parts:
-        above = None
-        for m in range(width // 4):
-            start = skip + 4 * m + 1  # this word holds places -start ... -(start + 3)
-            if max(deepest, 1) < start:
-                break
-            here = np.floor(value / _P10_F[width - 4 * m - 4])
-            quad = here if above is None else here - 10_000 * above
-            above = here
-            count = np.clip(shown - start + 1, 0, 4)  # the first `count` digits are shown
-            words[6 + start // 4] = _FRACTION[quad.astype(np.intp) + 10_000 * count]
+    head = np.floor(first / 10_000)
+    words[4] = _POINT3[head.astype(np.intp) + 1000 * np.minimum(shown, 3)]
+    _fraction_word(words, 5, first - 10_000 * head, shown - 3)
+    if deepest <= 7:
+        return
+    for m, divisor in enumerate((1e9, 1e5, 1e1)):  # places -8 ... -11, -12 ... -15, -16 ... -19
+        _fraction_word(words, 6 + m, np.floor(rest / divisor) % 10_000, shown - 7 - 4 * m)
+    if deepest == 20:
+        _fraction_word(words, 9, rest % 10, shown - 19)
+
+
+def _fraction_word(words, j: int, quad: np.ndarray, count: np.ndarray) -> None:
+    """Word ``j`` from the 4-digit groups ``quad`` (float64, exact), the first ``count`` shown."""
+    if j == 9:  # place -20 alone: its digit first
+        quad = quad * 1000
+    words[j] = _FRACTION[quad.astype(np.intp) + 10_000 * np.clip(count, 0, 4)]
+
+
+def _digit_bytes(v: np.ndarray, width: int) -> np.ndarray:
+    """The ``width`` decimal digits of each ``v`` as ASCII bytes, shape ``(v.size, width)``."""
+    places = 10 ** np.arange(width - 1, -1, -1, dtype=np.int64)
+    return ((v[:, None] // places) % 10 + ord("0")).astype(np.uint8)
 
 
 def _table(keep_last: bool) -> np.ndarray:
-    """Words of 4-digit groups, ``10_000 * count + v``: only ``count`` (0-4) digits of ``v`` shown."""
-    v = np.arange(10_000, dtype=np.uint16)
-    digits = ((v[:, None] // np.array([1000, 100, 10, 1], dtype=np.uint16)) % 10 + ord("0")).astype(np.uint8)
+    """Words of 4-digit groups, ``10_000 * count + v``: only ``count`` (0-4) digits of ``v`` shown,
+    the others spaces."""
+    digits = _digit_bytes(np.arange(10_000, dtype=np.int64), 4)
     position = np.arange(3, -1, -1) if keep_last else np.arange(4)  # counted from the kept end
     keep = position[None, :] < np.arange(5)[:, None]  # (count, byte)
-    return (digits[None, :, :] * keep[:, None, :]).reshape(-1).view(np.uint32)
+    text = np.where(keep[:, None, :], digits[None, :, :], np.uint8(ord(" ")))
+    return np.ascontiguousarray(text).reshape(-1).view(np.uint32)
 
 
-_INTEGER, _FRACTION = _table(keep_last=True), _table(keep_last=False)
-_POINT = np.frombuffer(b".\0\0\0", dtype=np.uint32)[0]
-_MINUS = np.frombuffer(b"-\0\0\0", dtype=np.uint32)[0]
+def _point_table() -> np.ndarray:
+    """Words ``.ddd`` of 3-digit groups, ``1000 * count + v``: the first ``count`` (1-3) digits shown."""
+    digits = _digit_bytes(np.arange(1000, dtype=np.int64), 3)
+    keep = np.arange(3)[None, :] < np.arange(4)[:, None]  # (count, byte)
+    text = np.where(keep[:, None, :], digits[None, :, :], np.uint8(ord(" ")))
+    point = np.full((4, 1000, 1), ord("."), dtype=np.uint8)
+    return np.ascontiguousarray(np.concatenate([point, text], axis=2)).reshape(-1).view(np.uint32)
+
+
+_INTEGER, _FRACTION, _POINT3 = _table(keep_last=True), _table(keep_last=False), _point_table()
+SPACES = np.frombuffer(b"    ", dtype=np.uint32)[0]  # a word of no character (JSON whitespace)
+_MINUS_BYTE = np.uint32(ord("-"))

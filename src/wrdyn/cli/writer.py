@@ -24,7 +24,7 @@ from typing import TextIO
 
 import numpy as np
 
-from .floattext import repr_words
+from .floattext import SPACES, repr_words
 from .parsing import CliError
 
 __all__ = ["FORMATS", "CaseWriter", "NonFiniteOutput", "infinite_as_text", "output_format"]
@@ -77,21 +77,25 @@ def _plain(value, key: str):
     return value
 
 
-def _text_words(text: str) -> np.ndarray:
-    """ASCII ``text`` as a column of uint32 words, NUL-padded (shape ``(words, 1)``)."""
+def _text_words(text: str, pad_before: bool = False) -> np.ndarray:
+    """ASCII ``text`` as a row of uint32 words (shape ``(1, words)``), padded with spaces at its
+    end (``pad_before``: its start) to whole words; the text goes between JSON tokens."""
     raw = text.encode("ascii")
-    raw += b"\0" * (-len(raw) % 4)
-    return np.frombuffer(raw, dtype=np.uint32).reshape(-1, 1)
+    pad = b" " * (-len(raw) % 4)
+    raw = pad + raw if pad_before else raw + pad
+    return np.frombuffer(raw, dtype=np.uint32).reshape(1, -1)
 
 
 def _column_words(values: np.ndarray) -> np.ndarray:
-    """JSON text of each value as NUL-padded words, shape ``(words, n)``: floats as ``repr``."""
+    """JSON text of each value as space-padded words, shape ``(n, words)``: floats as ``repr``."""
     if values.dtype.kind == "f":
         words = repr_words(values)
-        return words[words.any(axis=1)]  # the words no value of the block uses: left out
+        used = np.flatnonzero((words != SPACES).any(axis=0))  # the words no value uses: left out
+        return words[:, used[0] : used[-1] + 1]
     texts = [json.dumps(v).encode("ascii") for v in values.tolist()]
     width = -(-max(map(len, texts)) // 4) * 4
-    return np.array(texts, dtype=f"S{width}").view(np.uint32).reshape(len(texts), -1).T
+    padded = [t.ljust(width) for t in texts]
+    return np.array(padded, dtype=f"S{width}").view(np.uint32).reshape(len(texts), -1)
 
 
 def _check_finite(key: str, values: np.ndarray) -> None:
@@ -156,8 +160,9 @@ class CaseWriter:
                     fixed, {k: v[first:] for k, v in lists.items()}, list(order), n - first
                 )
             return
-        # One uint32 matrix a block: constant text as words (NUL-padded), each float column as
-        # repr_words (numpy, the bytes of repr); its NULs dropped and the bytes written at once.
+        # One uint32 matrix a block: constant text as words, each float column as repr_words
+        # (numpy, the bytes of repr), both padded with spaces (JSON whitespace between tokens, so
+        # the bytes are JSON as they stand); written at once.
         blocks, pending = [], "{"
         for k in order:
             if k in arrays:
@@ -168,33 +173,33 @@ class CaseWriter:
                 value = json.dumps(_plain(constant[k], k), allow_nan=False)
                 pending += f"{json.dumps(k)}: {value}, "
         sep = "\n" if self.format == "jsonl" else ",\n"
-        blocks.append(_text_words(pending.removesuffix(", ") + "}" + sep))
+        blocks.append(_text_words(pending.removesuffix(", ") + "}" + sep, pad_before=True))
         self._json_block(blocks, n, len(sep))
 
     # -- formats -------------------------------------------------------------------------------
     def _json_block(self, blocks: list[np.ndarray], n: int, sep: int) -> None:
-        """``n`` cases from their word columns (each ``(words, n)`` or ``(words, 1)``), one a line."""
+        """``n`` cases from their word columns (each ``(n, words)`` or ``(1, words)``), one a line."""
         if n == 0:
             return
-        width = sum(b.shape[0] for b in blocks)
+        width = sum(b.shape[1] for b in blocks)
         matrix = np.empty((n, width), dtype=np.uint32)
         at = 0
         for b in blocks:
-            matrix[:, at : at + b.shape[0]] = b.T
-            at += b.shape[0]
-        raw = matrix.view(np.uint8).reshape(-1)
-        text = raw[raw != 0].tobytes()[:-sep]
+            matrix[:, at : at + b.shape[1]] = b
+            at += b.shape[1]
+        text = memoryview(matrix).cast("B")
         if self.format == "jsonl":
-            self._write(text + b"\n")
+            self._write(text)
         else:
-            self._write((b'{"cases": [\n' if self._n == 0 else b",\n") + text)
+            self._write(b'{"cases": [\n' if self._n == 0 else b",\n")
+            self._write(text[:-sep])
         self._n += n
 
-    def _write(self, text: bytes) -> None:
+    def _write(self, text: bytes | memoryview) -> None:
         """ASCII ``text``: to the binary stream under a text output (no decoding), else decoded."""
         buffer = getattr(self.out, "buffer", None)
         if buffer is None:
-            self.out.write(text.decode("ascii"))
+            self.out.write(bytes(text).decode("ascii"))
         else:
             self.out.flush()  # the text written before comes first
             buffer.write(text)
