@@ -80,13 +80,13 @@ def _chunk_words(x: np.ndarray) -> np.ndarray:
     words = np.full((WORDS, x.size), SPACES, dtype=np.uint32)
     if fast.all():
         digits, e, ndig, sure = _shortest_digits(a)
-        _positional(words, digits, e, ndig, x < 0)
+        _positional(words, a, digits, e, ndig, x < 0)
         fast &= sure
     elif fast.any():
         idx = np.flatnonzero(fast)
         digits, e, ndig, sure = _shortest_digits(a[idx])
         part = np.full((WORDS, idx.size), SPACES, dtype=np.uint32)
-        _positional(part, digits, e, ndig, x[idx] < 0)
+        _positional(part, a[idx], digits, e, ndig, x[idx] < 0)
         words[:, idx] = part
         fast[idx[~sure]] = False
     rest = np.flatnonzero(~fast)  # the few values the long double cannot decide, and the others
@@ -162,26 +162,31 @@ def _candidates(n: int, high, high_f, low, frac):
     return below, above, nearest + (above < below)
 
 
-def _positional(words, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
-    """Write the positional text of ``digits * 10**(e - ndig + 1)`` into ``words`` (spaces)."""
+def _positional(words, a, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
+    """Write the positional text of ``a = digits * 10**(e - ndig + 1)`` into ``words`` (spaces)."""
     low = e - ndig + 1  # the place of the last digit
     k = np.clip(-low, 0, 20)  # the places after the point
-    scale = _P10_INT[np.minimum(np.abs(low), 18)]
-    whole = np.where(low >= 0, digits * scale, digits // scale)  # below 10**15
+    # The integer part of the shortest digits is floor(a): every integer below 2**53 is a float,
+    # so no decimal that reads back as a non-integer a lies across an integer from it.
+    whole = np.floor(a)
     shown = np.maximum(e, 0)  # the highest integer place written ("0" below 1)
-    _integer_words(words, whole.astype(float), shown)
+    _integer_words(words, whole, shown)
     if negative.any():
         _minus(words, np.flatnonzero(negative), shown[negative])
-    _fraction_words(words, np.where(low < 0, digits - whole * scale, 0), k)
+    scale = _P10_INT[np.minimum(k, 18)]  # whole is 0 where k > 16
+    _fraction_words(words, np.where(low < 0, digits - whole.astype(np.int64) * scale, 0), k)
 
 
 def _integer_words(words, whole: np.ndarray, shown: np.ndarray) -> None:
     """Words 0-3: places 15 ... 0 of ``whole`` (float64, exact), the places above ``shown`` spaces."""
+    above = None  # floor(whole / 10**(last + 4)), from the word above (no `%`: it is slow)
     for j in range(4):
         last = 12 - 4 * j  # the lowest place of word j
         if shown.max() < last:
             continue
-        quad = np.floor(whole / _P10_F[last]) % 10_000  # exact: whole < 10**15
+        here = np.floor(whole / _P10_F[last])  # exact: whole < 10**15
+        quad = here if above is None else here - 10_000 * above
+        above = here
         count = np.clip(shown - last + 1, 0, 4)  # the last `count` digits of the word are shown
         words[j] = _INTEGER[quad.astype(np.intp) + 10_000 * count]
 
@@ -215,10 +220,13 @@ def _fraction_words(words, fraction: np.ndarray, places: np.ndarray) -> None:
     _fraction_word(words, 5, first - 10_000 * head, shown - 3)
     if deepest <= 7:
         return
+    above = None
     for m, divisor in enumerate((1e9, 1e5, 1e1)):  # places -8 ... -11, -12 ... -15, -16 ... -19
-        _fraction_word(words, 6 + m, np.floor(rest / divisor) % 10_000, shown - 7 - 4 * m)
+        here = np.floor(rest / divisor)
+        _fraction_word(words, 6 + m, here if above is None else here - 10_000 * above, shown - 7 - 4 * m)
+        above = here
     if deepest == 20:
-        _fraction_word(words, 9, rest % 10, shown - 19)
+        _fraction_word(words, 9, rest - 10 * above, shown - 19)
 
 
 def _fraction_word(words, j: int, quad: np.ndarray, count: np.ndarray) -> None:

@@ -14,8 +14,9 @@ from collections.abc import Iterable
 import numpy as np
 
 from .. import frequency as fr
+from ..frequency.psd import _FEW_POINTS
 from ..spectra import TrackSpectrum
-from ..units import unit_key
+from ..units import KMH, unit_key
 from .commands import COMMANDS, Command
 from .domains import domain
 from .frequency import TWO_PI, _f_max, _save
@@ -32,10 +33,9 @@ from .options import (
     system_cases,
     track_flags_given,
 )
-from .output import emit
 from .parsing import CliError, check_plot_path, flag_value
-from .results import checked_case, frf_unbounded, mark_unbounded, undamped_reason
-from .writer import output_format
+from .results import UNBOUNDED, checked_case, frf_unbounded, mark_unbounded, undamped_reason
+from .writer import CaseWriter, output_format
 
 
 def _add_frf(p: argparse.ArgumentParser) -> None:
@@ -124,7 +124,7 @@ def _run_frf(args: argparse.Namespace) -> int:
         flag = track_flags_given(args)[0]
         raise CliError(f"{flag}: frf needs --speed-kmh to turn a spectrum into frequencies")
 
-    def cases():
+    def models():
         for case in systems:
             model = case.model()
             if model.spec.response_needs_speed and args.speed_kmh is None:
@@ -132,25 +132,95 @@ def _run_frf(args: argparse.Namespace) -> int:
                     f"--speed-kmh: model {model.name!r} has several wheels, its responses depend on the "
                     "speed; give --speed-kmh (> 0)"
                 )
-            undamped = undamped_reason(model, case.inputs())
-            delayed = model.spec.response_needs_speed
-            # A one-wheel response is the same at every speed: computed once per case.
-            base = None if delayed else _frf_response(case, model, f_hz, None, undamped)
-            for speed in speeds:
-                one = base if base is not None else _frf_response(case, model, f_hz, speed[1], undamped)
-                extra = {} if speed is None else _frf_speed_keys(model, f_hz, *speed, spec)
-                yield frf_unbounded({**one, **extra}, undamped)
+            yield case, model, undamped_reason(model, case.inputs())
+
+    def cases(case, model, undamped):
+        delayed = model.spec.response_needs_speed
+        # A one-wheel response is the same at every speed: computed once per case.
+        base = None if delayed else _frf_response(case, model, f_hz, None, undamped)
+        for speed in speeds:
+            one = base if base is not None else _frf_response(case, model, f_hz, speed[1], undamped)
+            extra = {} if speed is None else _frf_speed_keys(model, f_hz, *speed, spec)
+            yield frf_unbounded({**one, **extra}, undamped)
 
     if output_format(args) == "table":
-        _print_frf_table(cases())
+        _print_frf_table(c for m in models() for c in cases(*m))
     else:
-        emit(map(checked_case, cases()), args)
+        with CaseWriter(args) as writer:
+            for case, model, undamped in models():
+                if _by_columns(model, undamped, speeds):
+                    base = _frf_response(case, model, f_hz, None, undamped)
+                    _speed_columns(writer, base, model, f_hz, speeds.grid, spec)
+                else:
+                    writer.rows(map(checked_case, cases(case, model, undamped)))
     if args.plot:
         from ..plots.frequency import frf_figure
 
         v = next(iter(speeds))[1] if args.speed_kmh is not None else None  # several wheels: first speed
         _save(frf_figure([(c.label(), c.model()) for c in systems], f_hz, speed_m_s=v), args)
     return 0
+
+
+# --- a sweep over many speeds, by columns ---------------------------------------------------
+COLUMNS_MIN_SPEEDS = 64  # a one-wheel sweep of at least so many speeds is written by columns
+
+
+def _by_columns(model, undamped: str | None, speeds) -> bool:
+    """By columns: a damped one-wheel model (|H| the same at every speed) over many speeds."""
+    if undamped is not None or model.spec.response_needs_speed or not isinstance(speeds, speed_pairs):
+        return False
+    return len(speeds) >= COLUMNS_MIN_SPEEDS
+
+
+def _speed_arrays(model, f_hz: np.ndarray, kmh: np.ndarray, v: np.ndarray, spec) -> dict[str, np.ndarray]:
+    """:func:`_frf_speed_keys` of a block of speeds: a row a speed, the same values element by element."""
+    omega = TWO_PI * f_hz
+    with np.errstate(divide="ignore"):
+        wavelength = np.where(f_hz > 0, v[:, None] / np.where(f_hz > 0, f_hz, 1.0), np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        track = fr.track_temporal_psd(omega[None, :], v[:, None], spec)
+        if f_hz.size >= _FEW_POINTS:  # one speed at a time takes the blocked kernel: the same, so here
+            force = np.array([fr.force_psd(model, omega, x, spec) for x in v.tolist()])
+        else:  # the generated expression, element by element as for one speed
+            force = fr.force_psd(model, omega[None, :], v[:, None], spec)
+    return {
+        "speed_kmh": kmh,
+        "speed_m_per_s": v,
+        **spectrum_keys(spec),
+        "wavelength_m": wavelength,
+        "track_psd_m2_s_per_rad": track,
+        "force_psd_N2_s_per_rad": force,
+    }
+
+
+def _speed_columns(writer: CaseWriter, base: dict, model, f_hz: np.ndarray, grid, spec) -> None:
+    """Every speed of ``grid`` for one system (``base``: its speed-independent keys), by columns.
+
+    The keys, their order and the reasons under ``unbounded`` are those :func:`frf_unbounded`
+    gives the first speed of a block; a block where another speed has non-finite values
+    elsewhere goes case by case (which refuses or marks them as the per-case path does)."""
+    for kmh in grid.blocks(_SPEED_BLOCK):
+        v = kmh * KMH  # as speed_pairs: kmh * KMH
+        part = _speed_arrays(model, f_hz, kmh, v, spec)
+        varying = {k: c for k, c in part.items() if isinstance(c, np.ndarray)}
+        probe = frf_unbounded({**base, **{k: c[0] if k in varying else c for k, c in part.items()}}, None)
+        reasons = probe.get(UNBOUNDED, {})
+        if not all(_same_nonfinite(c) for c in varying.values()):
+            for j in range(kmh.size):
+                row = {k: c[j] if k in varying else c for k, c in part.items()}
+                writer.row(checked_case(frf_unbounded({**base, **row}, None)))
+            continue
+        const = checked_case({k: val for k, val in probe.items() if k not in varying})
+        writer.columns(const, varying, list(probe), nullable=set(reasons) & set(varying))
+
+
+_SPEED_BLOCK = 2048  # speeds computed at once (the writer formats them in smaller blocks)
+
+
+def _same_nonfinite(values: np.ndarray) -> bool:
+    """Whether every row of ``values`` has its non-finite elements where the first row has them."""
+    bad = ~np.isfinite(values)
+    return not bad.any() or bool(np.all(bad == bad[:1]))
 
 
 _FRF_COLUMNS = (

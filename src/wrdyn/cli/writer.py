@@ -19,12 +19,21 @@ import csv
 import json
 import math
 import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Collection, Mapping, Sequence
 from typing import TextIO
 
 import numpy as np
 
-from .floattext import SPACES, repr_words
+from .columntext import (
+    array_words,
+    column_words,
+    csv_cells,
+    csv_text,
+    element_rows,
+    matrix,
+    nullable_list,
+    text_words,
+)
 from .parsing import CliError
 
 __all__ = ["FORMATS", "CaseWriter", "NonFiniteOutput", "infinite_as_text", "output_format"]
@@ -32,6 +41,7 @@ __all__ = ["FORMATS", "CaseWriter", "NonFiniteOutput", "infinite_as_text", "outp
 FORMATS = ("json", "jsonl", "csv", "table")
 _TABLE_WIDTH_ROWS = 1000  # the text table sizes its columns on these first rows
 _TEXT_BLOCK = 32768  # cases formatted and written at once by CaseWriter.columns (~20 MB of text)
+_BLOCK_VALUES = 1 << 17  # at most so many varying values a block (cases with arrays: fewer cases)
 
 
 class NonFiniteOutput(RuntimeError):
@@ -77,27 +87,6 @@ def _plain(value, key: str):
     return value
 
 
-def _text_words(text: str, pad_before: bool = False) -> np.ndarray:
-    """ASCII ``text`` as a row of uint32 words (shape ``(1, words)``), padded with spaces at its
-    end (``pad_before``: its start) to whole words; the text goes between JSON tokens."""
-    raw = text.encode("ascii")
-    pad = b" " * (-len(raw) % 4)
-    raw = pad + raw if pad_before else raw + pad
-    return np.frombuffer(raw, dtype=np.uint32).reshape(1, -1)
-
-
-def _column_words(values: np.ndarray) -> np.ndarray:
-    """JSON text of each value as space-padded words, shape ``(n, words)``: floats as ``repr``."""
-    if values.dtype.kind == "f":
-        words = repr_words(values)
-        used = np.flatnonzero((words != SPACES).any(axis=0))  # the words no value uses: left out
-        return words[:, used[0] : used[-1] + 1]
-    texts = [json.dumps(v).encode("ascii") for v in values.tolist()]
-    width = -(-max(map(len, texts)) // 4) * 4
-    padded = [t.ljust(width) for t in texts]
-    return np.array(padded, dtype=f"S{width}").view(np.uint32).reshape(len(texts), -1)
-
-
 def _check_finite(key: str, values: np.ndarray) -> None:
     if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
         raise NonFiniteOutput(f"non-finite value in column {key!r}")
@@ -132,33 +121,37 @@ class CaseWriter:
         for case in cases:
             self.row(case)
 
-    def columns(self, constant: Mapping, varying: Mapping[str, np.ndarray], order: Sequence[str]) -> None:
-        """Write ``len(varying[...])`` cases: ``constant`` keys plus one element of each array.
+    def columns(
+        self,
+        constant: Mapping,
+        varying: Mapping[str, np.ndarray],
+        order: Sequence[str],
+        nullable: Collection[str] = (),
+    ) -> None:
+        """Write ``len(varying[...])`` cases: ``constant`` keys plus one row of each array.
 
-        ``order`` lists every key of a case in output order. JSON and JSONL are formatted a block
-        at a time, not from a dict per case: the constant text once, each float column by
-        :func:`~wrdyn.cli.floattext.repr_words` (the bytes of ``repr``, what :func:`json.dumps`
-        writes, computed with numpy).
+        ``order`` lists every key of a case in output order. A varying array is 1-D (a scalar a
+        case) or 2-D (an array a case, e.g. |H| over frequency at each speed); a constant may be
+        an array too. In the keys ``nullable`` a non-finite element is ``null`` (the caller has
+        given its reason under ``unbounded``); anywhere else it is an internal error. JSON and
+        JSONL are formatted a block at a time, not from a dict per case: the constant text once,
+        each float column by :func:`~wrdyn.cli.floattext.repr_words` (the bytes of ``repr``,
+        what :func:`json.dumps` writes, computed with numpy).
         """
         arrays = {k: np.asarray(v) for k, v in varying.items()}
         n = len(next(iter(arrays.values())))
-        if n > _TEXT_BLOCK:  # the text of a block stays a few MB
-            for a in range(0, n, _TEXT_BLOCK):
-                self.columns(constant, {k: v[a : a + _TEXT_BLOCK] for k, v in arrays.items()}, order)
+        per_case = sum(v[0].size if v.ndim == 2 and len(v) else 1 for v in arrays.values())
+        block = min(_TEXT_BLOCK, max(1, _BLOCK_VALUES // max(per_case, 1)))
+        if n > block:  # the text of a block stays a few MB
+            for a in range(0, n, block):
+                part = {k: v[a : a + block] for k, v in arrays.items()}
+                self.columns(constant, part, order, nullable)
             return
         for k, v in arrays.items():
-            _check_finite(k, v)
+            if k not in nullable:
+                _check_finite(k, v)
         if self.format not in ("json", "jsonl"):
-            lists = {k: v.tolist() for k, v in arrays.items()}
-            fixed = {k: _plain(v, k) for k, v in constant.items()}
-            first = 0  # cases through row() until the header/widths are known, then by columns
-            while first < n and not self._columns_ready():
-                self.row({k: fixed[k] if k in fixed else lists[k][first] for k in order})
-                first += 1
-            if first < n:
-                self._delimited_columns(
-                    fixed, {k: v[first:] for k, v in lists.items()}, list(order), n - first
-                )
+            self._delimited_block(constant, arrays, order, n, nullable)
             return
         # One uint32 matrix a block: constant text as words, each float column as repr_words
         # (numpy, the bytes of repr), both padded with spaces (JSON whitespace between tokens, so
@@ -166,28 +159,82 @@ class CaseWriter:
         blocks, pending = [], "{"
         for k in order:
             if k in arrays:
-                blocks.append(_text_words(pending + f"{json.dumps(k)}: "))
-                blocks.append(_column_words(arrays[k]))
-                pending = ", "
+                v = arrays[k]
+                opening = "[" if v.ndim == 2 else ""
+                blocks.append(text_words(pending + f"{json.dumps(k)}: {opening}"))
+                blocks.append(
+                    array_words(v, k in nullable) if v.ndim == 2 else column_words(v, k in nullable)
+                )
+                pending = "], " if v.ndim == 2 else ", "
             else:
                 value = json.dumps(_plain(constant[k], k), allow_nan=False)
                 pending += f"{json.dumps(k)}: {value}, "
         sep = "\n" if self.format == "jsonl" else ",\n"
-        blocks.append(_text_words(pending.removesuffix(", ") + "}" + sep, pad_before=True))
+        blocks.append(text_words(pending.removesuffix(", ") + "}" + sep, pad_before=True))
         self._json_block(blocks, n, len(sep))
+
+    def _delimited_block(
+        self, constant: Mapping, arrays: dict, order: Sequence[str], n: int, nullable
+    ) -> None:
+        """CSV or table rows of ``n`` cases given as columns; a case with arrays gives a row an element."""
+        fixed = {k: _plain(v, k) for k, v in constant.items()}
+        if self.format == "csv" and n and all(v.dtype.kind in "fbiu" for v in arrays.values()):
+            if self._csv is None:  # the header and the first case by row(), the others as words
+                first = {k: nullable_list(v[:1])[0] if k in nullable else v[0] for k, v in arrays.items()}
+                self.row({k: fixed[k] if k in fixed else first[k] for k in order})
+                arrays, n = {k: v[1:] for k, v in arrays.items()}, n - 1
+            if n and self._csv_words(fixed, arrays, list(order), n, nullable):
+                return
+        lists = {k: nullable_list(v) if k in nullable else v.tolist() for k, v in arrays.items()}
+        if any(v.ndim == 2 for v in arrays.values()) or any(isinstance(v, list) for v in fixed.values()):
+            n, lists, fixed = element_rows(fixed, lists, n)
+        first = 0  # cases through row() until the header/widths are known, then by columns
+        while first < n and not self._columns_ready():
+            self.row({k: fixed[k] if k in fixed else lists[k][first] for k in order})
+            first += 1
+        if first < n:
+            self._delimited_columns(fixed, {k: v[first:] for k, v in lists.items()}, list(order), n - first)
+
+    def _csv_words(self, fixed: dict, arrays: dict, order: list[str], n: int, nullable) -> bool:
+        """CSV rows of ``n`` cases (the header written) from words, as :meth:`_json_block` does JSON:
+        a float cell is ``repr``, a constant cell the text ``csv`` gives it, an array a row an
+        element (the scalars repeated). False (nothing written) where a constant array is not all
+        numbers (the caller then goes row by row)."""
+        if order != self._csv_keys:
+            raise ValueError("--format csv: the cases have different keys; use --format json or jsonl")
+        consts = {k: v for k, v in fixed.items() if isinstance(v, list)}
+        if any(not all(isinstance(x, float) for x in v) for v in consts.values()):
+            return False
+        sizes = {v.shape[1] for v in arrays.values() if v.ndim == 2} | {len(v) for v in consts.values()}
+        if len(sizes) > 1:
+            raise ValueError(f"--format csv: the array keys differ in length {sorted(sizes)}; use json")
+        m = sizes.pop() if sizes else 1
+        flat = {
+            k: v.reshape(-1) if v.ndim == 2 else (np.repeat(v, m) if m > 1 else v) for k, v in arrays.items()
+        }
+        flat |= {k: np.tile(np.array(v), n) for k, v in consts.items()}
+        blocks, pending = [], ""
+        for k in order:
+            if k in flat:
+                if pending:
+                    blocks.append(text_words(pending, pad=b"\0"))
+                blocks.append(csv_cells(flat[k], k in nullable))
+                pending = ","
+            else:
+                pending += csv_text(_csv_cell(fixed[k])) + ","
+        blocks.append(text_words(pending.removesuffix(",") + "\n", pad=b"\0"))
+        raw = matrix(blocks, n * m).view(np.uint8).reshape(-1)
+        self.out.flush()  # csv.writer's rows first
+        self._write(raw[raw != 0].tobytes())
+        self._n += n
+        return True
 
     # -- formats -------------------------------------------------------------------------------
     def _json_block(self, blocks: list[np.ndarray], n: int, sep: int) -> None:
         """``n`` cases from their word columns (each ``(n, words)`` or ``(1, words)``), one a line."""
         if n == 0:
             return
-        width = sum(b.shape[1] for b in blocks)
-        matrix = np.empty((n, width), dtype=np.uint32)
-        at = 0
-        for b in blocks:
-            matrix[:, at : at + b.shape[1]] = b
-            at += b.shape[1]
-        text = memoryview(matrix).cast("B")
+        text = memoryview(matrix(blocks, n)).cast("B")
         if self.format == "jsonl":
             self._write(text)
         else:
