@@ -3,9 +3,9 @@
 Every row times the whole command a user runs (a subprocess: start-up, parsing, the sweep and
 the writer, output to a pipe or /dev/null). The memory rows run a sweep at n/10 and n in a child
 that reports its peak resident set (VmHWM): streaming means it does not grow with n. The
-sweeps that compute one case at a time (psd, frf, joint) are run at 10^3 and 10^4 speeds of the
-issue's ``1:2:10000000`` range: constant memory and their rate, from which the time of 10^7 is
-extrapolated (printed, not claimed as run).
+other sweeps (psd, frf, joint, spectrum) are run at 10^3 and 10^4 speeds of the issue's
+``1:2:10000000`` range (spectrum: 10^5 and 10^6 wavenumbers): constant memory and their rate, from
+which the time of 10^7 is extrapolated (printed, not claimed as run).
 """
 
 from __future__ import annotations
@@ -161,9 +161,13 @@ def compare_rms(other_src: str, n: int = 10**5, runs: int = 9) -> dict[str, dict
 
     Alternating runs of ``python -m wrdyn`` with the same interpreter, the other tree first on
     ``PYTHONPATH``: on a loaded machine the ratio of the CPU times is what can be compared. Both
-    outputs must be byte-identical.
+    outputs must hold the same cases, keys and values (since the JSON columns are padded with
+    spaces the bytes differ from a tree before that: ``max_rel_diff`` must be empty).
     """
-    return compare_command(other_src, ["rms", "--speed-kmh", f"1:300:{n}", "--json"], runs)
+    report = compare_command(other_src, ["rms", "--speed-kmh", f"1:300:{n}", "--json"], runs, identical=False)
+    if report.get("max_rel_diff"):
+        raise RuntimeError(f"the two trees write different values: {report['max_rel_diff']}")
+    return report
 
 
 def compare_command(other_src: str, argv: list[str], runs: int, identical: bool = True) -> dict:

@@ -91,17 +91,22 @@ def _chunk_words(x: np.ndarray) -> np.ndarray:
         fast[idx[~sure]] = False
     rest = np.flatnonzero(~fast)  # the few values the long double cannot decide, and the others
     if rest.size:
-        texts = [_aligned(repr(v)) for v in x[rest].tolist()]
-        words[:, rest] = np.array(texts, dtype=f"S{4 * WORDS}").view(np.uint32).reshape(rest.size, -1).T
+        words[:, rest] = _aligned(list(map(repr, x[rest].tolist()))).T
     return words
 
 
-def _aligned(text: str) -> bytes:
-    """``repr`` text in the words of the layout: the point where the fast path puts it (byte 16),
-    an exponent form from word 3; spaces around it."""
-    point = text.find(".")
-    before = 16 - point if point >= 0 and "e" not in text else 4 * _FALLBACK_WORD
-    return (" " * before + text).ljust(4 * WORDS).encode("ascii")
+def _aligned(texts: list[str]) -> np.ndarray:
+    """``repr`` texts in the words of the layout, shape ``(len(texts), WORDS)``: the point where
+    the fast path puts it (byte 16), an exponent form from word 3; spaces around them."""
+    raw = np.array(texts, dtype="S24").view(np.uint8).reshape(len(texts), 24)  # repr: <= 24 characters
+    is_point = raw == ord(".")
+    positional = is_point.any(axis=1) & ~(raw == ord("e")).any(axis=1)
+    start = np.where(positional, np.maximum(16 - np.argmax(is_point, axis=1), 0), 4 * _FALLBACK_WORD)
+    out = np.full((len(texts), 4 * WORDS), ord(" "), dtype=np.uint8)
+    filled = raw != 0
+    rows = np.broadcast_to(np.arange(len(texts))[:, None], raw.shape)
+    out[rows[filled], (start[:, None] + np.arange(24))[filled]] = raw[filled]
+    return out.view(np.uint32)
 
 
 def _shortest_digits(a: np.ndarray):
