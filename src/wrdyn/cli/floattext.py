@@ -37,7 +37,6 @@ _CHUNK = 16384  # values converted at once (its temporaries, 128 KiB each, stay 
 _LD = np.longdouble
 _EXACT = np.finfo(_LD).nmant >= 63  # an x87 80-bit long double (or wider)
 _TOL = 0.01  # units of the 17th digit; the long double's rounding error of y is below 0.004
-_P10_LD = np.cumprod(np.full(28, 10, dtype=_LD)) / 10  # 10**0 ... 10**27, exact
 _P10_INT = 10 ** np.arange(19, dtype=np.int64)
 _P10_F = 10.0 ** np.arange(23)  # exact in float64
 
@@ -119,10 +118,10 @@ def _shortest_digits(a: np.ndarray):
     e = np.floor(np.log10(a)).astype(np.int64)
     scale = _P10_F[16 - e]  # 10**2 ... 10**20, exact in float64
     y = a.astype(_LD) * scale  # one rounding
-    sure = (y >= _P10_LD[16] + 1) & (y < _P10_LD[17] - 1)  # else log10 missed the decade
     d17 = np.rint(y)
     frac = (y - d17).astype(float)  # exact in the long double, in [-0.5, 0.5]
     d17 = d17.astype(np.int64)
+    sure = (d17 > _P10_INT[16]) & (d17 < _P10_INT[17] - 1)  # else log10 missed the decade (int64: fast)
     half = np.spacing(a) * scale / 2  # exact: a power of two times 10**k
     high = d17 // 1_000_000_000
     low = (d17 - high * 1_000_000_000).astype(float)  # d17 = high 10**9 + low, both exact
