@@ -78,6 +78,8 @@ def column_words(values: np.ndarray, nullable: bool = False) -> np.ndarray:
             words[bad, _NULL_WORD] = _NULL
         used = np.flatnonzero((words != SPACES).any(axis=0))  # the words no value uses: left out
         return words[:, used[0] : used[-1] + 1]
+    if values.dtype.kind == "b":  # true / false, without a json.dumps a value
+        return np.where(values, b"true    ", b"false   ").astype("S8").view(np.uint32).reshape(-1, 2)
     texts = [json.dumps(v).encode("ascii") for v in values.tolist()]
     width = -(-max(map(len, texts)) // 4) * 4
     padded = [t.ljust(width) for t in texts]
