@@ -240,16 +240,18 @@ def _fraction_word(words, j: int, quad: np.ndarray, count: np.ndarray) -> None:
     words[j] = _FRACTION[quad.astype(np.intp) + 10_000 * np.clip(count, 0, 4)]
 
 
-def _digit_bytes(v: np.ndarray, width: int) -> np.ndarray:
-    """The ``width`` decimal digits of each ``v`` as ASCII bytes, shape ``(v.size, width)``."""
-    places = 10 ** np.arange(width - 1, -1, -1, dtype=np.int64)
-    return ((v[:, None] // places) % 10 + ord("0")).astype(np.uint8)
+def _digit_bytes(width: int) -> np.ndarray:
+    """The ``width`` decimal digits of 0 ... 10**width - 1 as ASCII bytes, shape ``(10**width, width)``
+    (the place 10**j cycles every 10**(j + 1) rows: tiles, no division; the tables cost no start-up)."""
+    ten = np.arange(ord("0"), ord("9") + 1, dtype=np.uint8)
+    places = [np.tile(np.repeat(ten, 10**j), 10 ** (width - 1 - j)) for j in range(width - 1, -1, -1)]
+    return np.stack(places, axis=1)
 
 
 def _table(keep_last: bool) -> np.ndarray:
     """Words of 4-digit groups, ``10_000 * count + v``: only ``count`` (0-4) digits of ``v`` shown,
     the others spaces."""
-    digits = _digit_bytes(np.arange(10_000, dtype=np.int64), 4)
+    digits = _digit_bytes(4)
     position = np.arange(3, -1, -1) if keep_last else np.arange(4)  # counted from the kept end
     keep = position[None, :] < np.arange(5)[:, None]  # (count, byte)
     text = np.where(keep[:, None, :], digits[None, :, :], np.uint8(ord(" ")))
@@ -258,7 +260,7 @@ def _table(keep_last: bool) -> np.ndarray:
 
 def _point_table() -> np.ndarray:
     """Words ``.ddd`` of 3-digit groups, ``1000 * count + v``: the first ``count`` (1-3) digits shown."""
-    digits = _digit_bytes(np.arange(1000, dtype=np.int64), 3)
+    digits = _digit_bytes(3)
     keep = np.arange(3)[None, :] < np.arange(4)[:, None]  # (count, byte)
     text = np.where(keep[:, None, :], digits[None, :, :], np.uint8(ord(" ")))
     point = np.full((4, 1000, 1), ord("."), dtype=np.uint8)
