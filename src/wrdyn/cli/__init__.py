@@ -49,10 +49,12 @@ def _requested_command(argv: Sequence[str]) -> str | None:
     return next((a for a in argv if not a.startswith("-")), None)
 
 
-def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+def build_parser(command: str | None = None, *, every_command: bool = True) -> argparse.ArgumentParser:
     """The parser; only ``command``'s module is imported and its options added (None: no module).
 
-    Every registered command appears in ``wrdyn --help`` with its one-line help either way.
+    Every registered command appears in ``wrdyn --help`` with its one-line help; with
+    ``every_command=False`` only ``command`` gets a subparser (a run of it: the other 14 cost
+    ~2 ms each to build).
     """
     parser = _Parser(prog="wrdyn", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"wrdyn {__version__}")
@@ -61,6 +63,8 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, (_module, help_line) in COMMAND_MODULES.items():
+        if not every_command and name != command:
+            continue
         p = sub.add_parser(name, help=help_line, description=help_line)
         if name == command:
             cmd = load_command(name)
@@ -80,7 +84,12 @@ def _run(argv: list[str]) -> int:
     from .system import apply_model_path
 
     apply_model_path(argv)  # before the parser: the system flags include the path's models
-    parser = build_parser(requested if requested in COMMAND_MODULES else None)
+    known = requested in COMMAND_MODULES
+    before = argv[: argv.index(requested)] if known else argv
+    # A run of one command builds its parser alone; `wrdyn --help ...` lists every command.
+    parser = build_parser(
+        requested if known else None, every_command=not known or "-h" in before or "--help" in before
+    )
     args = parser.parse_args(argv)
     if not getattr(args, "_run", None):
         parser.print_help()
