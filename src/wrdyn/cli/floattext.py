@@ -34,6 +34,7 @@ __all__ = ["WORDS", "repr_words", "reprs"]
 WORDS = 10  # uint32 words (4 bytes each) a value: 4 sign and integer, point and 3 places, 5 fraction
 _FALLBACK_WORD = 3  # where the text of a value formatted by repr itself starts
 _CHUNK = 16384  # values converted at once (its temporaries, 128 KiB each, stay in L2)
+_FEW = 16  # values still shortening their digits that go to repr (each loop pass costs ~20 us)
 _LD = np.longdouble
 _EXACT = np.finfo(_LD).nmant >= 63  # an x87 80-bit long double (or wider)
 _TOL = 0.01  # units of the 17th digit; the long double's rounding error of y is below 0.004
@@ -142,6 +143,9 @@ def _shortest_digits(a: np.ndarray):
         count[live] = np.where(reads_back, n, count[live])
         if reads_back.mean() < 0.5:  # keep only the values that read back
             live, parts = np.arange(a.size)[live][reads_back], tuple(p[reads_back] for p in parts)
+            if live.size <= _FEW:  # a few short values: to repr, not a dozen more numpy passes
+                sure[live] = False
+                break
     sure &= best < _P10_INT[count]  # no carry to 10**n (repr would have fewer digits)
     sure &= (count < 17) | (np.abs(np.abs(frac) - 0.5) > _TOL)  # 17 digits: y's rounding is sure
     return best, e, count, sure
