@@ -11,10 +11,11 @@ mismatch, and no statistic counts before it (``assessed_from_m`` in the table).
 Chunks and seams: a long section is cut into chunks of ``chunk_points`` grid steps. Each chunk is
 simulated from a warm-up start ``warmup_points`` grid steps before its core, from static
 equilibrium, and only its core enters the statistics. The mismatch of the initial state decays
-as a free response of the cascade solver + filter; the warm-up is the number of steps after which
-``cond(V) rho^N <= TRANSIENT_TOL`` for that cascade's discrete transition matrix (``rho`` its
-spectral radius, ``V`` its eigenvectors, states scaled to newtons), so every seam changes the
-force by at most ``TRANSIENT_TOL`` times the force-scale state mismatch. The undamped model
+as a free response of the cascade solver + filter; the warm-up is the number of steps after
+which the output-weighted modal bound on the force and the filtered force is at most
+``TRANSIENT_TOL`` of the mismatch's force scale, every state scaled by its stationary size
+(:mod:`wrdyn.timedomain.leadin`), so every seam changes the reported force by at most
+``TRANSIENT_TOL`` times the mismatch's force scale. The undamped model
 (``c_t = 0``) never forgets its start and is refused.
 """
 
@@ -38,6 +39,7 @@ from ..timedomain.grid import (
     lowpass,
     transient_steps,
 )
+from ..timedomain.hold_wheels import wheel_inputs
 from ..validation import positive
 from .vehicles import Vehicle
 
@@ -128,10 +130,11 @@ def run_plan(
     check_reconstruction(reconstruction)
     V = float(positive(speed_m_s, "speed_m_s"))
     step = float(positive(step_m, "step_m"))
-    ss = vehicle.state_space()
+    systems = vehicle.wheel_systems()[1]
+    ss = systems[0]
     substeps, dt = grid_steps(ss, V, step)
     sos = lowpass(dt)
-    warm = transient_steps(ss, dt, sos, float(tol))
+    warm = transient_steps(ss, dt, sos, float(tol), wheel_inputs(systems))
     return RunPlan(vehicle, V, step, substeps, dt, math.ceil(warm / substeps), sos, reconstruction)
 
 
@@ -148,7 +151,10 @@ def speed_profile_plan(
     Each grid step runs at its speed rounded to ``resolution_kmh`` (piecewise constant per step);
     the substeps per grid step are those of the slowest speed (so every speed has at least
     :data:`SAMPLES_PER_PERIOD` samples per period and the samples stay uniform in chainage); the
-    warm-up is the longer of those at the slowest and the fastest speed.
+    warm-up is the longer of those at the slowest and the fastest speed. A vehicle with several
+    wheels runs grid step ``j`` at the speed of its reference point there, every wheel at its own
+    position (:mod:`wrdyn.timedomain.varying_wheels`; the substeps raised where needed to put every
+    wheel on a computation step, else one ValueError).
 
     Parameters
     ----------
@@ -164,13 +170,17 @@ def speed_profile_plan(
         Speed resolution [km/h], > 0.
     """
     check_reconstruction(reconstruction)
-    if len(vehicle.spec.wheels) > 1:
-        raise ValueError(
-            f"vehicle {vehicle.name}: a speed that varies along the section is followed for one wheel "
-            "only; give --speed-kmh"
-        )
     step = float(positive(step_m, "step_m"))
-    speeds, substeps, warm = varying_steps(vehicle.state_space(), step_speeds_m_s, step, tol, resolution_kmh)
+    positions, systems = vehicle.wheel_systems()
+    wheels = dict(inputs=wheel_inputs(systems), positions_m=positions) if len(systems) > 1 else {}
+    try:
+        speeds, substeps, warm = varying_steps(
+            systems[0], step_speeds_m_s, step, tol, resolution_kmh, **wheels
+        )
+    except ValueError as exc:
+        if not wheels:
+            raise
+        raise ValueError(f"vehicle {vehicle.name}: {exc}") from None
     dt = step / (substeps * float(speeds.max()))
     mean = speeds.size / float(np.sum(1.0 / speeds))  # length / running time
     return RunPlan(vehicle, mean, step, substeps, dt, warm, lowpass(dt), reconstruction, speeds)
