@@ -39,7 +39,9 @@ _LD = np.longdouble
 _EXACT = np.finfo(_LD).nmant >= 63  # an x87 80-bit long double (or wider)
 _TOL = 0.01  # units of the 17th digit; the long double's rounding error of y is below 0.004
 _P10_INT = 10 ** np.arange(19, dtype=np.int64)
-_P10_F = 10.0 ** np.arange(23)  # exact in float64
+_P10_F = 10.0 ** np.arange(28)  # exact in float64 up to 10**22 (above: only for half spacings)
+_P10_LD = np.cumprod(np.full(28, 10, dtype=_LD)) / 10  # 10**0 ... 10**27, exact in the long double
+_SMALLEST = 1e-11  # below, 10**(16 - e) is not exact in the long double: repr itself
 
 
 def reprs(values: np.ndarray) -> list[str]:
@@ -74,9 +76,11 @@ def repr_words(values: np.ndarray) -> np.ndarray:
 def _chunk_words(x: np.ndarray) -> np.ndarray:
     """The words of :func:`repr_words`, shape ``(WORDS, x.size)`` (a row a word)."""
     a = np.abs(x)
-    fast = (a >= 1e-4) & (a < 1e15) & ((x.view(np.uint64) & np.uint64((1 << 52) - 1)) != 0)
+    normal = (x.view(np.uint64) & np.uint64((1 << 52) - 1)) != 0  # not a power of two (nor zero)
+    fast = (a >= 1e-4) & (a < 1e15) & normal
+    small = (a >= _SMALLEST) & (a < 1e-4) & normal  # repr's exponent form, 10**(16 - e) exact
     if not _EXACT:
-        fast[:] = False
+        fast[:] = small[:] = False
     words = np.full((WORDS, x.size), SPACES, dtype=np.uint32)
     if fast.all():
         digits, e, ndig, sure = _shortest_digits(a)
@@ -89,10 +93,42 @@ def _chunk_words(x: np.ndarray) -> np.ndarray:
         _positional(part, a[idx], digits, e, ndig, x[idx] < 0)
         words[:, idx] = part
         fast[idx[~sure]] = False
+    if small.any():
+        idx = np.flatnonzero(small)
+        digits, e, ndig, sure = _shortest_digits(a[idx])
+        words[_FALLBACK_WORD:, idx] = _exponent_words(digits, e, ndig, x[idx] < 0).T
+        fast[idx[sure]] = True
     rest = np.flatnonzero(~fast)  # the few values the long double cannot decide, and the others
     if rest.size:
         words[:, rest] = _aligned(list(map(repr, x[rest].tolist()))).T
     return words
+
+
+def _exponent_words(digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> np.ndarray:
+    """``repr``'s exponent form ``[-]d[.ddd]e-XX`` of ``digits * 10**(e - ndig + 1)`` (e from -11 to
+    -5), left-aligned in words 3-9 and padded with spaces: shape ``(digits.size, WORDS - 3)``."""
+    m = digits.size
+    # the 17 digits of each value, most significant first: a floor division by a scalar each
+    quotients = np.stack([digits // _P10_INT[16 - j] for j in range(17)], axis=1)
+    places = quotients.copy()
+    places[:, 1:] -= 10 * quotients[:, :-1]
+    text = np.full((m, 4 * (WORDS - _FALLBACK_WORD)), ord(" "), dtype=np.uint8)
+    sign = negative.astype(np.intp)
+    text[negative, 0] = ord("-")
+    k = np.arange(17)
+    shown = k < ndig[:, None]  # the k-th digit of the value (k = 0: the first) is written
+    source = np.clip(17 - ndig[:, None] + k, 0, 16)  # its column among the 17
+    target = sign[:, None] + k + (k >= 1)  # after the sign; a point after the first digit
+    rows = np.broadcast_to(np.arange(m)[:, None], shown.shape)
+    text[rows[shown], target[shown]] = (places[rows[shown], source[shown]] + ord("0")).astype(np.uint8)
+    more = ndig > 1
+    text[np.flatnonzero(more), sign[more] + 1] = ord(".")
+    at = sign + ndig + more  # where "e-XX" starts
+    power = -e
+    for offset, byte in enumerate((np.full(m, ord("e")), np.full(m, ord("-")), ord("0") + power // 10)):
+        text[np.arange(m), at + offset] = byte
+    text[np.arange(m), at + 3] = ord("0") + power % 10
+    return text.view(np.uint32)
 
 
 def _aligned(texts: list[str]) -> np.ndarray:
@@ -110,20 +146,21 @@ def _aligned(texts: list[str]) -> np.ndarray:
 
 
 def _shortest_digits(a: np.ndarray):
-    """``repr``'s digits of positive ``a`` (in ``[1e-4, 1e15)``, not a power of two).
+    """``repr``'s digits of positive ``a`` (in ``[1e-11, 1e15)``, not a power of two).
 
     Returns ``(D, e, n, sure)``: the ``n`` digits ``D`` (int64), the place ``e`` of the first
     (``a ~ D * 10**(e - n + 1)``), and where the long double's rounding could change the
     answer, ``sure`` False.
     """
     e = np.floor(np.log10(a)).astype(np.int64)
-    scale = _P10_F[16 - e]  # 10**2 ... 10**20, exact in float64
-    y = a.astype(_LD) * scale  # one rounding
+    k = np.clip(16 - e, 0, 27)  # a missed decade at an end is caught by `sure` below
+    scale = _P10_F[k]  # 10**2 ... 10**27 (exact in float64 up to 10**22)
+    y = a.astype(_LD) * _P10_LD[k]  # one rounding: 10**k is exact in the long double
     d17 = np.rint(y)
     frac = (y - d17).astype(float)  # exact in the long double, in [-0.5, 0.5]
     d17 = d17.astype(np.int64)
     sure = (d17 > _P10_INT[16]) & (d17 < _P10_INT[17] - 1)  # else log10 missed the decade (int64: fast)
-    half = np.spacing(a) * scale / 2  # exact: a power of two times 10**k
+    half = np.spacing(a) * scale / 2  # exact to 1e-16 relative (exact up to 10**22): far below _TOL
     high = d17 // 1_000_000_000
     low = (d17 - high * 1_000_000_000).astype(float)  # d17 = high 10**9 + low, both exact
     best, count = d17.copy(), np.full(a.size, 17, dtype=np.int64)
