@@ -26,7 +26,7 @@ def _samples() -> dict[str, np.ndarray]:
             for v, d in zip(rng.uniform(0, 1e4, 20_000), rng.integers(0, 8, 20_000), strict=True)
         ]
     )
-    decades = 10.0 ** np.arange(-12, 20)
+    decades = 10.0 ** np.arange(-40, 20)
     near = np.concatenate([np.nextafter(decades, 0), decades, np.nextafter(decades, np.inf)])
     return {
         "any bit pattern": np.concatenate([bits, -bits]),
@@ -38,9 +38,18 @@ def _samples() -> dict[str, np.ndarray]:
             ]
         ),
         "log-uniform 1e-6 .. 1e17": 10 ** rng.uniform(-6, 17, 100_000),
+        # repr's exponent form below 1e-4, computed with numpy down to 1e-38 (one or two roundings)
+        "log-uniform 1e-40 .. 1e-4": np.concatenate(
+            [s * 10 ** rng.uniform(-40, -4, 60_000) for s in (1, -1)]
+        ),
+        "few digits, small": np.concatenate([short * 1e-9, -short * 1e-21, short * 1e-33]),
         "few digits": np.concatenate([short, -short]),
         "integers": rng.integers(0, 10**17, 30_000).astype(float),
         "near powers of ten": near,
+        "near the ends of the exponent path": np.array(
+            [f(v, t) for v in (1e-38, 1e-11, 1e-4) for f, t in ((np.nextafter, 0.0), (np.nextafter, 1.0))]
+            + [1e-38, 1e-11, 1e-4, 9.999999999999999e-05, 1.0000000000000001e-11]
+        ),
         "powers of two": 2.0 ** np.arange(-60, 60),
         "special": np.array(
             [0.0, -0.0, 5e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 0.5, 1e-4]

@@ -38,10 +38,11 @@ _FEW = 16  # values still shortening their digits that go to repr (each loop pas
 _LD = np.longdouble
 _EXACT = np.finfo(_LD).nmant >= 63  # an x87 80-bit long double (or wider)
 _TOL = 0.01  # units of the 17th digit; the long double's rounding error of y is below 0.004
+_TOL_TWICE = 0.02  # where y is rounded twice (below 1e-11): its error is below 0.008
 _P10_INT = 10 ** np.arange(19, dtype=np.int64)
-_P10_F = 10.0 ** np.arange(28)  # exact in float64 up to 10**22 (above: only for half spacings)
+_P10_F = 10.0 ** np.arange(55)  # exact in float64 up to 10**22 (above: only for half spacings)
 _P10_LD = np.cumprod(np.full(28, 10, dtype=_LD)) / 10  # 10**0 ... 10**27, exact in the long double
-_SMALLEST = 1e-11  # below, 10**(16 - e) is not exact in the long double: repr itself
+_SMALLEST = 1e-38  # below, 10**(16 - e) is not a product of two exact long doubles: repr itself
 
 
 def reprs(values: np.ndarray) -> list[str]:
@@ -77,26 +78,30 @@ def _chunk_words(x: np.ndarray) -> np.ndarray:
     """The words of :func:`repr_words`, shape ``(WORDS, x.size)`` (a row a word)."""
     a = np.abs(x)
     normal = (x.view(np.uint64) & np.uint64((1 << 52) - 1)) != 0  # not a power of two (nor zero)
+    # positional: the integer part of the shortest digits is floor(a), since every integer below
+    # 2**53 is a float, no decimal that reads back as a non-integer a lies across an integer
     fast = (a >= 1e-4) & (a < 1e15) & normal
-    small = (a >= _SMALLEST) & (a < 1e-4) & normal  # repr's exponent form, 10**(16 - e) exact
+    small = (a >= _SMALLEST) & (a < 1e-4) & normal  # repr's exponent form
     if not _EXACT:
         fast[:] = small[:] = False
     words = np.full((WORDS, x.size), SPACES, dtype=np.uint32)
     if fast.all():
         digits, e, ndig, sure = _shortest_digits(a)
-        _positional(words, a, digits, e, ndig, x < 0)
+        _positional(words, np.floor(a), digits, e, ndig, x < 0)
         fast &= sure
     elif fast.any():
         idx = np.flatnonzero(fast)
         digits, e, ndig, sure = _shortest_digits(a[idx])
         part = np.full((WORDS, idx.size), SPACES, dtype=np.uint32)
-        _positional(part, a[idx], digits, e, ndig, x[idx] < 0)
+        _positional(part, np.floor(a[idx]), digits, e, ndig, x[idx] < 0)
         words[:, idx] = part
         fast[idx[~sure]] = False
     if small.any():
         idx = np.flatnonzero(small)
         digits, e, ndig, sure = _shortest_digits(a[idx])
-        words[_FALLBACK_WORD:, idx] = _exponent_words(digits, e, ndig, x[idx] < 0).T
+        part = np.full((WORDS, idx.size), SPACES, dtype=np.uint32)
+        _exponent_words(part, digits, e, ndig, x[idx] < 0)
+        words[:, idx] = part
         fast[idx[sure]] = True
     rest = np.flatnonzero(~fast)  # the few values the long double cannot decide, and the others
     if rest.size:
@@ -104,31 +109,21 @@ def _chunk_words(x: np.ndarray) -> np.ndarray:
     return words
 
 
-def _exponent_words(digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> np.ndarray:
-    """``repr``'s exponent form ``[-]d[.ddd]e-XX`` of ``digits * 10**(e - ndig + 1)`` (e from -11 to
-    -5), left-aligned in words 3-9 and padded with spaces: shape ``(digits.size, WORDS - 3)``."""
-    m = digits.size
-    # the 17 digits of each value, most significant first: a floor division by a scalar each
-    quotients = np.stack([digits // _P10_INT[16 - j] for j in range(17)], axis=1)
-    places = quotients.copy()
-    places[:, 1:] -= 10 * quotients[:, :-1]
-    text = np.full((m, 4 * (WORDS - _FALLBACK_WORD)), ord(" "), dtype=np.uint8)
-    sign = negative.astype(np.intp)
-    text[negative, 0] = ord("-")
-    k = np.arange(17)
-    shown = k < ndig[:, None]  # the k-th digit of the value (k = 0: the first) is written
-    source = np.clip(17 - ndig[:, None] + k, 0, 16)  # its column among the 17
-    target = sign[:, None] + k + (k >= 1)  # after the sign; a point after the first digit
-    rows = np.broadcast_to(np.arange(m)[:, None], shown.shape)
-    text[rows[shown], target[shown]] = (places[rows[shown], source[shown]] + ord("0")).astype(np.uint8)
-    more = ndig > 1
-    text[np.flatnonzero(more), sign[more] + 1] = ord(".")
-    at = sign + ndig + more  # where "e-XX" starts
+def _exponent_words(words, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
+    """Write ``repr``'s exponent form ``[-]d[.ddd]e-XX`` of ``digits * 10**(e - ndig + 1)`` (e from
+    -38 to -5) into ``words`` (spaces): the mantissa as the positional text of a value in [1, 10),
+    then the exponent right after its last digit."""
+    lead = digits // _P10_INT[ndig - 1]  # the first digit
+    _positional(words, lead.astype(float), digits, np.zeros_like(e), ndig, negative)
+    one = ndig == 1
+    words[4, one] = SPACES  # "5e-07", not "5.0e-07"
+    text = np.ascontiguousarray(words.T).view(np.uint8)  # (n, 4 WORDS) bytes
+    at = 16 + ndig - one  # after the last digit: the point is byte 16
+    rows = np.arange(digits.size)
     power = -e
-    for offset, byte in enumerate((np.full(m, ord("e")), np.full(m, ord("-")), ord("0") + power // 10)):
-        text[np.arange(m), at + offset] = byte
-    text[np.arange(m), at + 3] = ord("0") + power % 10
-    return text.view(np.uint32)
+    for offset, byte in enumerate((ord("e"), ord("-"), ord("0") + power // 10, ord("0") + power % 10)):
+        text[rows, at + offset] = byte
+    words[:] = text.view(np.uint32).T
 
 
 def _aligned(texts: list[str]) -> np.ndarray:
@@ -146,32 +141,34 @@ def _aligned(texts: list[str]) -> np.ndarray:
 
 
 def _shortest_digits(a: np.ndarray):
-    """``repr``'s digits of positive ``a`` (in ``[1e-11, 1e15)``, not a power of two).
+    """``repr``'s digits of positive ``a`` (in ``[1e-38, 1e15)``, not a power of two).
 
     Returns ``(D, e, n, sure)``: the ``n`` digits ``D`` (int64), the place ``e`` of the first
     (``a ~ D * 10**(e - n + 1)``), and where the long double's rounding could change the
     answer, ``sure`` False.
     """
     e = np.floor(np.log10(a)).astype(np.int64)
-    k = np.clip(16 - e, 0, 27)  # a missed decade at an end is caught by `sure` below
-    scale = _P10_F[k]  # 10**2 ... 10**27 (exact in float64 up to 10**22)
-    y = a.astype(_LD) * _P10_LD[k]  # one rounding: 10**k is exact in the long double
+    k = np.clip(16 - e, 0, 54)  # a missed decade at an end is caught by `sure` below
+    scale = _P10_F[k]  # 10**2 ... 10**54 (exact in float64 up to 10**22)
+    k1 = np.minimum(k, 27)  # 10**k1 and 10**(k - k1) are exact in the long double
+    y = (a.astype(_LD) * _P10_LD[k1]) * _P10_LD[k - k1]  # one rounding; two where k > 27
+    tol = np.where(k > 27, _TOL_TWICE, _TOL)
     d17 = np.rint(y)
     frac = (y - d17).astype(float)  # exact in the long double, in [-0.5, 0.5]
     d17 = d17.astype(np.int64)
     sure = (d17 > _P10_INT[16]) & (d17 < _P10_INT[17] - 1)  # else log10 missed the decade (int64: fast)
-    half = np.spacing(a) * scale / 2  # exact to 1e-16 relative (exact up to 10**22): far below _TOL
+    half = np.spacing(a) * scale / 2  # exact to 1e-16 relative (exact up to 10**22): far below tol
     high = d17 // 1_000_000_000
     low = (d17 - high * 1_000_000_000).astype(float)  # d17 = high 10**9 + low, both exact
     best, count = d17.copy(), np.full(a.size, 17, dtype=np.int64)
     live = slice(None)  # the values that still read back (fewer digits may too): all, then indices
-    parts = high, high.astype(float), low, frac, half
+    parts = high, high.astype(float), low, frac, half, tol
     for n in range(16, 0, -1):
         below, above, nearest = _candidates(n, *parts[:4])
-        h = parts[4]
+        h, t = parts[4], parts[5]
         dist = np.minimum(below, above)
         reads_back = dist < h
-        doubt = (np.abs(dist - h) <= _TOL) | (reads_back & (np.abs(below - above) <= _TOL))
+        doubt = (np.abs(dist - h) <= t) | (reads_back & (np.abs(below - above) <= t))
         if doubt.any():
             sure[np.arange(a.size)[live][doubt]] = False
         if not reads_back.any():
@@ -184,7 +181,7 @@ def _shortest_digits(a: np.ndarray):
                 sure[live] = False
                 break
     sure &= best < _P10_INT[count]  # no carry to 10**n (repr would have fewer digits)
-    sure &= (count < 17) | (np.abs(np.abs(frac) - 0.5) > _TOL)  # 17 digits: y's rounding is sure
+    sure &= (count < 17) | (np.abs(np.abs(frac) - 0.5) > tol)  # 17 digits: y's rounding is sure
     return best, e, count, sure
 
 
@@ -207,13 +204,11 @@ def _candidates(n: int, high, high_f, low, frac):
     return below, above, nearest + (above < below)
 
 
-def _positional(words, a, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
-    """Write the positional text of ``a = digits * 10**(e - ndig + 1)`` into ``words`` (spaces)."""
+def _positional(words, whole, digits: np.ndarray, e: np.ndarray, ndig: np.ndarray, negative) -> None:
+    """Write the positional text of ``digits * 10**(e - ndig + 1)``, whose integer part is
+    ``whole`` (float64, exact), into ``words`` (spaces)."""
     low = e - ndig + 1  # the place of the last digit
     k = np.clip(-low, 0, 20)  # the places after the point
-    # The integer part of the shortest digits is floor(a): every integer below 2**53 is a float,
-    # so no decimal that reads back as a non-integer a lies across an integer from it.
-    whole = np.floor(a)
     shown = np.maximum(e, 0)  # the highest integer place written ("0" below 1)
     _integer_words(words, whole, shown)
     if negative.any():
