@@ -95,6 +95,22 @@ def test_streamed_columns_equal_the_per_case_rows(fmt):
         assert [c["speed_kmh"] for c in cases] == kmh.tolist() and list(cases[0]) == order
 
 
+@pytest.mark.parametrize("fmt", ["json", "jsonl"])
+def test_a_few_cases_are_written_as_json_dumps_writes_them(fmt):
+    """Up to 256 cases a call (an interactive call) carry no padding: byte for byte the per-case
+    text of json.dumps; one case more and the block is padded (same tokens)."""
+    args = argparse.Namespace(json=False, format=fmt)
+    for n, padded in ((256, False), (257, True)):
+        kmh = np.linspace(1.0, 300.0, n)
+        a, b = io.StringIO(), io.StringIO()
+        with CaseWriter(args, out=a) as w:
+            w.columns({"model": "m"}, {"speed_kmh": kmh}, ["model", "speed_kmh"])
+        with CaseWriter(args, out=b) as w:
+            w.rows({"model": "m", "speed_kmh": k} for k in kmh.tolist())
+        assert (a.getvalue() != b.getvalue()) is padded
+        assert _compact(a.getvalue()) == _compact(b.getvalue())
+
+
 @pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
 def test_a_non_finite_number_is_an_internal_error_not_text(bad):
     for fmt in ("json", "jsonl", "csv", None):

@@ -42,6 +42,7 @@ FORMATS = ("json", "jsonl", "csv", "table")
 _TABLE_WIDTH_ROWS = 1000  # the text table sizes its columns on these first rows
 _TEXT_BLOCK = 32768  # cases formatted and written at once by CaseWriter.columns (~20 MB of text)
 _BLOCK_VALUES = 1 << 17  # at most so many varying values a block (cases with arrays: fewer cases)
+_ROW_CASES = 256  # a call of columns() with up to so many cases writes JSON case by case (compact)
 
 
 class NonFiniteOutput(RuntimeError):
@@ -140,6 +141,9 @@ class CaseWriter:
         """
         arrays = {k: np.asarray(v) for k, v in varying.items()}
         n = len(next(iter(arrays.values())))
+        if self.format in ("json", "jsonl") and n <= _ROW_CASES:
+            self._rows_of_columns(constant, arrays, order, nullable, n)
+            return
         per_case = sum(v[0].size if v.ndim == 2 and len(v) else 1 for v in arrays.values())
         block = min(_TEXT_BLOCK, max(1, _BLOCK_VALUES // max(per_case, 1)))
         if n > block:  # the text of a block stays a few MB
@@ -172,6 +176,18 @@ class CaseWriter:
         sep = "\n" if self.format == "jsonl" else ",\n"
         blocks.append(text_words(pending.removesuffix(", ") + "}" + sep, pad_before=True))
         self._json_block(blocks, n, len(sep))
+
+    def _rows_of_columns(
+        self, constant: Mapping, arrays: dict, order: Sequence[str], nullable: Collection[str], n: int
+    ) -> None:
+        """A few cases as :meth:`row` writes them: the compact text of :func:`json.dumps`, with no
+        padding (an interactive call, read by eye); a large sweep is padded, for speed."""
+        for k, v in arrays.items():
+            if k not in nullable:
+                _check_finite(k, v)
+        cells = {k: nullable_list(v) if k in nullable else v.tolist() for k, v in arrays.items()}
+        for i in range(n):
+            self.row({k: cells[k][i] if k in cells else constant[k] for k in order})
 
     def _delimited_block(
         self, constant: Mapping, arrays: dict, order: Sequence[str], n: int, nullable
