@@ -11,13 +11,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
-from ..timedomain.grid import grid_response, reach, varying_grid_response
+from ..timedomain.grid import grid_response, reach, shared_reconstruction, varying_grid_response
 from ..timedomain.hold_wheels import wheel_extent, wheels_grid_response
 from .plan import RunPlan
-from .stats import Partial, SectionStats, _largest, _smallest, merge_partials, tail_sizes, total_samples
+from .stats import Partial, SectionStats, _tails, merge_partials, tail_sizes, total_samples
 
 __all__ = [
     "ChunkTask",
@@ -101,9 +102,16 @@ def chunk_cores(n_points: int, chunk_points: int, start: int = 0) -> list[tuple[
     return [(s, min(s + chunk_points, steps)) for s in range(start, steps, chunk_points)]
 
 
+@lru_cache(maxsize=256)
+def _wheel_systems(vehicle):
+    """``vehicle.wheel_systems()`` built once per vehicle (it builds the model: ~1 ms a call, four
+    calls per chunk; a Vehicle is frozen, so equal vehicles share the result)."""
+    return vehicle.wheel_systems()
+
+
 def _extent(plan: RunPlan) -> tuple[int, int]:
     """Grid steps of the plan's vehicle behind (rear-most wheel) and ahead of its reference point."""
-    return wheel_extent(plan.vehicle.wheel_systems()[0], plan.step_m)
+    return wheel_extent(_wheel_systems(plan.vehicle)[0], plan.step_m)
 
 
 def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, plan: RunPlan):
@@ -113,7 +121,7 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
     the reference point's. Also the step [s]: one number, or that of every computation step
     where the speed varies along the section.
     """
-    positions, systems = plan.vehicle.wheel_systems()
+    positions, systems = _wheel_systems(plan.vehicle)
     if plan.step_speeds_m_s is not None:  # one wheel: speed_profile_plan refuses several
         resp, i_dq, dq, filt = varying_grid_response(
             systems[0],
@@ -142,6 +150,7 @@ def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
     vmax, kmax, tmax = resp.extreme(i_dq, 1.0, c0, c1)
     vmin, kmin, tmin = resp.extreme(i_dq, -1.0, c0, c1)
     dt_max, dt_min = (dt, dt) if np.ndim(dt) == 0 else (dt[kmax], dt[kmin])  # a varying speed: per step
+    top, bottom = _tails(core_f, *tails)
     return Partial(
         samples=int(core_dq.size),
         sum_sq=float(np.dot(core_dq, core_dq)),
@@ -149,8 +158,8 @@ def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
         max_position=x_first + h * (kmax + tmax / dt_max),
         min_value=vmin,
         min_position=x_first + h * (kmin + tmin / dt_min),
-        top=_largest(core_f, tails[0]),
-        bottom=_smallest(core_f, tails[1]),
+        top=top,
+        bottom=bottom,
     )
 
 
@@ -272,7 +281,10 @@ class ChunkTask:
 
     def __call__(self) -> list[Partial]:
         args = (self.values, self.first, self.n_points, self.core, self.x0_m)
-        return [assess_chunk(*args, p, self.lead, self.window_points, self.grid_points) for p in self.plans]
+        with shared_reconstruction():  # the slice's spline once for every plan
+            return [
+                assess_chunk(*args, p, self.lead, self.window_points, self.grid_points) for p in self.plans
+            ]
 
 
 def chunk_tasks(

@@ -76,14 +76,12 @@ def tail_sizes(n: int) -> tuple[int, int]:
     return n - hi, min(n, lo + 2)
 
 
-def _largest(a: np.ndarray, k: int) -> np.ndarray:
-    k = min(k, a.size)
-    return np.sort(np.partition(a, a.size - k)[a.size - k :]) if k < a.size else np.sort(a)
+def _tails(a: np.ndarray, k_top: int, k_bottom: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``k_top`` largest and ``k_bottom`` smallest values of ``a``, each sorted ascending
+    (compiled, one pass: :func:`wrdyn.timedomain.kernel.tails`)."""
+    from ..timedomain.kernel import tails
 
-
-def _smallest(a: np.ndarray, k: int) -> np.ndarray:
-    k = min(k, a.size)
-    return np.sort(np.partition(a, k - 1)[:k]) if k < a.size else np.sort(a)
+    return tails(np.ascontiguousarray(a, dtype=float), int(k_top), int(k_bottom))
 
 
 def merge_partials(parts: Sequence[Partial], plan: RunPlan) -> SectionStats:

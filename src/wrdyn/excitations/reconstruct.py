@@ -71,44 +71,11 @@ def segment_polynomials(values: np.ndarray, step: float, kind: str) -> np.ndarra
         coef[:, 0] = v[:-1]
         coef[:, 1] = np.diff(v) / step
         return coef
-    M = _spline_curvatures(v, step)
-    coef[:, 0] = v[:-1]
-    coef[:, 1] = np.diff(v) / step - step * (2.0 * M[:-1] + M[1:]) / 6.0
-    coef[:, 2] = M[:-1] / 2.0
-    coef[:, 3] = np.diff(M) / (6.0 * step)
-    return coef
+    # the compiled pass (numba, imported only when a spline is built: the CLI parser imports this
+    # module): the tridiagonal solve as LAPACK's dgtsv eliminates it, then the coefficients
+    from ..timedomain.kernel import cubic_coefficients
 
-
-def _spline_curvatures(v: np.ndarray, h: float) -> np.ndarray:
-    """Second derivatives ``M`` [1/m] of the not-a-knot cubic spline on a uniform grid (n >= 4).
-
-    Interior: ``M_{i-1} + 4 M_i + M_{i+1} = 6 r_i``, ``r_i`` the second difference / h^2. Not-a-knot
-    (one cubic over the first two and the last two steps): ``M_0 - 2 M_1 + M_2 = 0``; put into
-    the row of ``M_1`` this gives ``M_1 = r_1`` on a uniform grid (and ``M_{n-2} = r_{n-2}``), so
-    the rest is one tridiagonal solve (``scipy.interpolate.CubicSpline`` gives the same, slower).
-    """
-    import scipy.linalg.lapack  # only when a spline is built: the CLI parser imports this module
-
-    n = v.size
-    r = (v[:-2] - 2.0 * v[1:-1] + v[2:]) / (h * h)  # r_1 .. r_{n-2}
-    M = np.empty(n)
-    M[1], M[n - 2] = r[0], r[-1]
-    if n > 5:
-        rhs = 6.0 * r[1:-1]  # rows i = 2 .. n-3
-        rhs[0] -= M[1]
-        rhs[-1] -= M[n - 2]
-        # LAPACK's tridiagonal solver, as scipy.linalg.solve_banded((1, 1), ...) calls it (the
-        # same numbers), without its validation passes and copies
-        ones = np.ones(n - 5)
-        *_, x, info = scipy.linalg.lapack.dgtsv(ones, np.full(n - 4, 4.0), ones.copy(), rhs, 1, 1, 1, 1)
-        if info != 0:  # pragma: no cover - the matrix is strictly diagonally dominant
-            raise ValueError(f"spline solve failed (LAPACK info {info})")
-        M[2 : n - 2] = x
-    elif n == 5:
-        M[2] = (6.0 * r[1] - M[1] - M[3]) / 4.0
-    M[0] = 2.0 * M[1] - M[2]
-    M[n - 1] = 2.0 * M[n - 2] - M[n - 3]
-    return M
+    return cubic_coefficients(np.ascontiguousarray(v), float(step))
 
 
 def hold_samples(coef: np.ndarray, step: float, substeps: int, speed_m_s: float) -> np.ndarray:
@@ -202,6 +169,16 @@ class PolyInput:
         np.matmul(self.coef, self._kernel(w, u), out=out[:-1].reshape(-1, self.m))
         out[-1] = self.coef[-1] @ self._kernel(w, np.array([self.step]))[:, 0]
         return out
+
+    def kernel_form(self, weights: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(coef, kernels (R, 4, m), last step's coef, last kernels (R, 4))``: the sums
+        ``weights[r] . d`` at every sample as :func:`wrdyn.timedomain.kernel.hold_pass` takes them
+        (``weights`` real, shape (R, 4); the kernels of :meth:`combine`)."""
+        u = (self.step / self.m) * np.arange(self.m)
+        end = np.array([self.step])
+        kern = np.stack([self._kernel(w, u) for w in weights])
+        last = np.stack([self._kernel(w, end)[:, 0] for w in weights])
+        return self.coef, kern, self.coef[-1].copy(), last
 
     def at(self, k: np.ndarray) -> np.ndarray:
         """The derivatives at the samples ``k``, shape (4, len(k))."""

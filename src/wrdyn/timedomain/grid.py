@@ -19,6 +19,8 @@
 from __future__ import annotations
 
 import math
+from contextlib import contextmanager
+from functools import lru_cache
 
 import numpy as np
 import scipy.signal
@@ -38,8 +40,10 @@ __all__ = [
     "grid_response",
     "grid_steps",
     "lowpass",
+    "lowpass_force",
     "quantised_speeds",
     "reach",
+    "shared_reconstruction",
     "speed_runs",
     "transient_steps",
     "varying_grid_response",
@@ -117,12 +121,45 @@ def chunk_polynomials(
 ) -> np.ndarray:
     """The reconstruction's polynomials (g1 - g0, 4) of the grid steps ``g0 .. g1 - 1``, from the
     chunk's ``values`` starting at grid point ``first`` (they must reach :func:`reach` points
-    beyond the steps on each side where the section has them)."""
+    beyond the steps on each side where the section has them).
+
+    The reconstruction is that of the whole slice ``values`` (at least the reach beyond the steps,
+    so the whole section's to rounding), computed once per slice and shared by every plan that
+    runs on it (each vehicle and speed of a chunk task: the same array)."""
     r = reach(reconstruction)
     lo, hi = max(0, g0 - r), min(n_points - 1, g1 + r)
     if first > lo or first + values.size - 1 < hi:
         raise ValueError(f"chunk values cover grid {first}..{first + values.size - 1}, need {lo}..{hi}")
-    return segment_polynomials(values[lo - first : hi - first + 1], step_m, reconstruction)[g0 - lo : g1 - lo]
+    return _slice_polynomials(values, float(step_m), reconstruction)[g0 - first : g1 - first]
+
+
+_SHARED: list = []  # inside shared_reconstruction(): [(values, step, reconstruction, polynomials)]
+
+
+@contextmanager
+def shared_reconstruction():
+    """Within this block, :func:`chunk_polynomials` reconstructs a slice once and shares it with
+    every later call on the same values (a chunk task: several vehicles and speeds on one slice;
+    values compared by value, one pass, ~1 % of the spline). Not reentrant."""
+    _SHARED[:] = [None]
+    try:
+        yield
+    finally:
+        _SHARED.clear()
+
+
+def _slice_polynomials(values: np.ndarray, step_m: float, reconstruction: str) -> np.ndarray:
+    """:func:`segment_polynomials` of the whole slice (shared within :func:`shared_reconstruction`)."""
+    if not _SHARED:
+        return segment_polynomials(values, step_m, reconstruction)
+    if _SHARED[0] is not None:
+        v, h, kind, coef = _SHARED[0]
+        if h == step_m and kind == reconstruction and v.shape == values.shape and np.array_equal(v, values):
+            return coef
+    coef = segment_polynomials(values, step_m, reconstruction)
+    coef.flags.writeable = False
+    _SHARED[0] = (np.array(values, dtype=float), step_m, reconstruction, coef)
+    return coef
 
 
 def grid_response(
@@ -171,10 +208,23 @@ def grid_response(
     outputs = None if all_outputs else (i_dq,)
     resp = simulate_hold(ss, dt, d, outputs=outputs, continuous=reconstruction == "cubic")
     dq = resp.y[i_dq]
-    filt = None
-    if sos is not None:
-        filt = scipy.signal.sosfilt(sos, dq, zi=scipy.signal.sosfilt_zi(sos) * dq[0])[0]
-    return resp, i_dq, dq, filt
+    return resp, i_dq, dq, None if sos is None else lowpass_force(sos, dq)
+
+
+def lowpass_force(sos: np.ndarray, force: np.ndarray) -> np.ndarray:
+    """The force [N] through the low-pass ``sos`` (:func:`lowpass`), started in its steady state
+    for the first value (``scipy.signal.sosfilt`` with ``sosfilt_zi * force[0]``, compiled)."""
+    from .kernel import sos_filter  # numba: only on the routes that run it
+
+    sos = np.ascontiguousarray(sos, dtype=float)
+    zi = _steady_state(sos.tobytes(), sos.shape[0]) * force[0]
+    return sos_filter(sos, np.ascontiguousarray(force, dtype=float), zi)
+
+
+@lru_cache(maxsize=64)
+def _steady_state(sos: bytes, n: int) -> np.ndarray:
+    """``scipy.signal.sosfilt_zi`` of the sections, cached (one per plan)."""
+    return scipy.signal.sosfilt_zi(np.frombuffer(sos).reshape(n, 6))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -13,9 +13,10 @@ trajectory the solver computes, at any time, with no interpolated slope. A piece
 input is the case ``eta'' = eta''' = 0``; its force then jumps at the grid points, and a sample
 there holds the right limit (``y``) and the left limit (``y_left``).
 
-The recursion runs mode by mode (``Phi = W diag(lam) W^-1``, one first-order
-:func:`scipy.signal.lfilter` per real mode or conjugate pair), or by a doubling scan when ``Phi``
-is not safely diagonalisable.
+The recursion runs mode by mode (``Phi = W diag(lam) W^-1``, one first-order recursion per real
+mode or conjugate pair, with the modal inputs and the outputs, in one compiled pass:
+:func:`wrdyn.timedomain.kernel.hold_pass`), or by a doubling scan when ``Phi`` is not safely
+diagonalisable.
 """
 
 from __future__ import annotations
@@ -26,7 +27,6 @@ from functools import cached_property, lru_cache
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
 from .peaks import _EXACT, _SCAN, _ZOOM_POINTS, _ZOOMS, MAX_CANDIDATES, _by_output_at, _margin, extreme  # noqa: F401  (re-exported: moved)
 from .statespace import StateSpace
@@ -114,6 +114,23 @@ class _ArrayInput:
     def full(self) -> np.ndarray:
         return self.d
 
+    def kernel_form(self, weights: np.ndarray):
+        """The sums ``weights @ d`` at every sample as :func:`wrdyn.timedomain.kernel.hold_pass`
+        takes them: one "step" per sample, its kernel the weights."""
+        w = np.ascontiguousarray(weights, dtype=float)
+        return np.ascontiguousarray(self.d[:, :-1].T), w[:, :, None].copy(), self.d[:, -1].copy(), w
+
+
+def _kept(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """``(indices, is a pair)`` of the modes kept (the real ones and the upper half of each
+    conjugate pair), or None where a complex mode has no partner."""
+    tol = 1e-12 * max(1.0, float(np.max(np.abs(lam))))
+    upper, real = lam.imag > tol, np.abs(lam.imag) <= tol
+    if 2 * upper.sum() + real.sum() != lam.size:
+        return None
+    keep = np.flatnonzero(real | upper)
+    return keep, upper[keep]
+
 
 class _Modes:
     """The sampled states, kept modally: ``x_k = sum_i w_i Re(W[:, i] q_ik)`` (``w_i`` 1 or 2).
@@ -123,42 +140,39 @@ class _Modes:
     (``Phi`` defective or ill conditioned) the states ``x`` are kept instead (``q`` is None).
     """
 
-    def __init__(self, Phi: np.ndarray, G: np.ndarray, eig, inp, x0: np.ndarray):
+    def __init__(self, Phi: np.ndarray, G: np.ndarray, eig, inp, x0: np.ndarray, rows: np.ndarray):
+        """``rows`` (O, n + 4): each output's row of ``C`` and its direct weights of the four input
+        derivatives; the outputs at the samples are ``self.y`` (O, N), in the same pass."""
         self.q = self.x = None
-        if eig is None:
+        kept = None if eig is None else _kept(eig[0])
+        if kept is None:
             self.x = _scan(Phi, G @ inp.full(), x0)
+            n = Phi.shape[0]
+            self.y = np.stack(
+                [c @ self.x + inp.combine(w) for c, w in zip(rows[:, :n], rows[:, n:], strict=True)]
+            )
             return
+        from .kernel import hold_pass  # numba: only on the routes that run it
+
         lam, W, Winv = eig
-        tol = 1e-12 * max(1.0, float(np.max(np.abs(lam))))
-        upper, real = lam.imag > tol, np.abs(lam.imag) <= tol
-        if 2 * upper.sum() + real.sum() != lam.size:
-            self.x = _scan(Phi, G @ inp.full(), x0)
-            return
-        keep = np.flatnonzero(real | upper)
-        self.W = W[:, keep] * np.where(upper[keep], 2.0, 1.0)[None, :]
+        keep, upper = kept
+        self.W = W[:, keep] * np.where(upper, 2.0, 1.0)[None, :]
         gm = (Winv @ G)[keep]  # modal input weights of the four derivatives
         q0 = (Winv @ x0)[keep]
-        self.q = np.empty((keep.size, inp.n), dtype=complex)
-        for r, i in enumerate(keep):
-            if real[i]:
-                w = inp.combine(gm[r].real)
-                self.q[r] = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam[i].real], w, zi=[q0[r].real])[0]
-            else:  # real and imaginary parts of the modal input by two real products
-                w = np.empty(inp.n, dtype=complex)
-                w.real, w.imag = inp.combine(gm[r].real), inp.combine(gm[r].imag)
-                self.q[r] = scipy.signal.lfilter([0.0, 1.0], [1.0, -lam[i]], w, zi=[q0[r]])[0]
+        lam_k = np.where(upper, lam[keep], lam[keep].real + 0j)
+        q0 = np.where(upper, q0, q0.real + 0j)
+        n = Phi.shape[0]
+        weights = np.empty((2 * keep.size + rows.shape[0], ORDER))
+        weights[0 : 2 * keep.size : 2] = gm.real  # rows 2i, 2i+1: mode i's input, real and imaginary
+        weights[1 : 2 * keep.size : 2] = np.where(upper[:, None], gm.imag, 0.0)
+        weights[2 * keep.size :] = rows[:, n:]
+        self.q, self.y = hold_pass(*inp.kernel_form(weights), lam_k, q0, rows[:, :n] @ self.W)
 
     def states(self, k: np.ndarray) -> np.ndarray:
         """States at the samples ``k``, shape (m, n)."""
         if self.q is None:
             return self.x[:, k].T
         return (self.q[:, k].T @ self.W.T).real
-
-    def output(self, c: np.ndarray) -> np.ndarray:
-        """``c . x_k`` at every sample (``c`` one row of ``C``), shape (N,)."""
-        if self.q is None:
-            return c @ self.x
-        return ((c @ self.W) @ self.q).real
 
 
 def _scan(Phi: np.ndarray, u: np.ndarray, x0: np.ndarray) -> np.ndarray:
@@ -221,25 +235,14 @@ class HoldResponse:
         return _modal_of(A.tobytes(), B.tobytes(), A.shape[0])
 
     def _states(self, k: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """Exact states at offsets ``tau`` [s] into steps ``k``, shape (m, n)."""
+        """Exact states at offsets ``tau`` [s] into steps ``k`` where ``A`` has no safe modal form
+        (one matrix exponential per point), shape (m, n)."""
         d = self.inputs.at(k).T
         xk = self.states(k)
-        modal = self._modal
-        if modal is None:
-            F = _generator(self.model.A, self.model.B)
-            X = scipy.linalg.expm(F[None] * tau[:, None, None])
-            n = self.model.n_states
-            return np.einsum("mij,mj->mi", X[:, :n, :n], xk) + np.einsum("mij,mj->mi", X[:, :n, n:], d)
-        lam, W, Winv, beta = modal
-        # the factors depend on tau only, and a scan repeats the same offsets on every step:
-        # computed once per distinct offset (elementwise the same numbers)
-        tu, inv = np.unique(tau, return_inverse=True)
-        z = lam[None, :] * tu[:, None]
-        phis = _phi(z)
-        q = np.exp(z)[inv] * (xk @ Winv.T)
-        for j in range(ORDER):
-            q = q + ((tu[:, None] ** (j + 1) * phis[j]) * beta[None, :])[inv] * d[:, j : j + 1]
-        return (q @ W.T).real
+        F = _generator(self.model.A, self.model.B)
+        X = scipy.linalg.expm(F[None] * tau[:, None, None])
+        n = self.model.n_states
+        return np.einsum("mij,mj->mi", X[:, :n, :n], xk) + np.einsum("mij,mj->mi", X[:, :n, n:], d)
 
     def output_at(self, k: np.ndarray, tau: np.ndarray, output: int) -> np.ndarray:
         """Exact output ``output`` at offsets ``tau`` in ``[0, dt]`` [s] into steps ``k``, shape (m,).
@@ -249,6 +252,8 @@ class HoldResponse:
         m = self.model
         k = np.asarray(k, dtype=int).reshape(-1)
         tau = np.asarray(tau, dtype=float).reshape(-1)
+        if self._modal is not None:  # the peak search's evaluator, one point per step
+            return self._local(k, output, 1)(tau[:, None])[:, 0]
         d0, d1, d2, d3 = self.inputs.at(k)
         t2 = tau * tau
         eta = d0 + tau * d1 + t2 / 2 * d2 + t2 * tau / 6 * d3
@@ -264,34 +269,37 @@ class HoldResponse:
         ``tau`` is (T,) (the same offsets on every step) or (len(k), T), ``T = points``; the
         result (len(k), T).
         The states and input derivatives of the steps are gathered once, and offsets shared by
-        every step have their exponential factors computed once (what the peak search repeats).
+        every step have their exponential factors computed once (what the peak search repeats);
+        the evaluation is one compiled loop (:func:`wrdyn.timedomain.kernel.local_output`).
         """
         m, modal = self.model, self._modal
         k = np.asarray(k, dtype=int).reshape(-1)
         if modal is None:
             return _by_output_at(self, k, output, points)
+        from .kernel import local_output, zoom  # numba: only on the routes that run it
+
         lam, W, Winv, beta = modal
-        d = self.inputs.at(k)[:, :, None]  # (4, S, 1)
-        # modal states at the step starts, (S, T, n): gathered per evaluation point as output_at
-        # does, so that the products round the same (a flat peak's position is ill-conditioned)
-        xq = (self.states(np.repeat(k, points)) @ Winv.T).reshape(k.size, points, -1)
-        c = m.C[output]
-        direct = (m.D[output], m.E[output], m.F[output] if m.has_curvature_term else 0.0)
+        d = np.ascontiguousarray(self.inputs.at(k), dtype=float)  # (4, S)
+        xk = np.ascontiguousarray(self.states(k), dtype=float)  # (S, n)
+        c = np.ascontiguousarray(m.C[output], dtype=float)
+        direct = np.array([m.D[output], m.E[output], m.F[output] if m.has_curvature_term else 0.0])
 
         def modal_output(tau: np.ndarray) -> np.ndarray:
             tau = np.asarray(tau, dtype=float)
-            z = lam * tau[..., None]
-            phis = _phi(z)
-            q = np.exp(z) * xq
-            for j in range(ORDER):
-                q = q + (tau[..., None] ** (j + 1) * phis[j] * beta) * d[j][..., None]
-            t2 = tau * tau
-            eta = d[0] + tau * d[1] + t2 / 2 * d[2] + t2 * tau / 6 * d[3]
-            deta = d[1] + tau * d[2] + t2 / 2 * d[3]
-            x = (q.reshape(-1, q.shape[-1]) @ W.T).real @ c  # the order of output_at's sums
-            out = x.reshape(eta.shape) + direct[0] * eta + direct[1] * deta
-            return out + direct[2] * (d[2] + tau * d[3]) if direct[2] != 0.0 else out
+            shared = tau.ndim == 1
+            tau = np.ascontiguousarray(np.broadcast_to(tau, (k.size, tau.shape[-1])))
+            return local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared)
 
+        def zoom_passes(t_near, v_near, half, top, sign, offsets, passes):
+            """The peak search's zoom passes on this evaluator, compiled (:func:`kernel.zoom`)."""
+            half, top = (
+                np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float).reshape(-1), (k.size,)))
+                for a in (half, top)
+            )
+            args = (t_near, v_near, half, top, float(sign), offsets, int(passes))
+            return zoom(lam, W, Winv, beta, c, direct, xk, d, *args)
+
+        modal_output.zoom = zoom_passes
         return modal_output
 
     def extreme(self, output: int, sign: float, c0: int, c1: int) -> tuple[float, int, float]:
@@ -354,14 +362,17 @@ def simulate_hold(
         x0 = np.linalg.solve(model.A, -model.B * inp.at([0])[0, 0])
     A, B = np.ascontiguousarray(model.A, dtype=float), np.ascontiguousarray(model.B, dtype=float)
     Phi, G, eig = _discrete(A.tobytes(), B.tobytes(), A.shape[0], float(dt))
-    sampled = _Modes(Phi, G, eig, inp, np.asarray(x0, dtype=float))
+    curv = model.has_curvature_term
+    which = tuple(range(model.C.shape[0])) if outputs is None else tuple(outputs)
+    rows = np.array(
+        [[*model.C[i], model.D[i], model.E[i], model.F[i] if curv else 0.0, 0.0] for i in which], dtype=float
+    ).reshape(len(which), model.n_states + ORDER)
+    sampled = _Modes(Phi, G, eig, inp, np.asarray(x0, dtype=float), rows)
     if not continuous:  # the jumps of eta', eta'' (left minus right limit) at the inner samples
         k_jump, jump1, jump2 = inp.jumps()
     y, y_left = {}, {}
-    curv = model.has_curvature_term
-    for i in range(model.C.shape[0]) if outputs is None else outputs:
-        direct = (model.D[i], model.E[i], model.F[i] if curv else 0.0, 0.0)
-        yi = sampled.output(model.C[i]) + inp.combine(np.array(direct))
+    for row, i in enumerate(which):
+        yi = sampled.y[row]
         yl = yi
         if not continuous:
             yl = yi.copy()

@@ -30,18 +30,14 @@ _ZOOMS = 9  # passes: the window shrinks from dt/64 by 8 each pass, to 4e-10 dt
 def _candidates(resp, output: int, sign: float, c0: int, c1: int, margin_dt: float) -> np.ndarray:
     """The sampled local maxima of ``sign * output`` within the margin of the best (at most
     :data:`MAX_CANDIDATES`, the largest), as sample indices in order."""
+    from .kernel import candidates  # numba: only on the routes that run it
+
     y, y_left = resp.y[output], resp.y_left[output]
-    full = sign * y if y_left is y else np.maximum(sign * y, sign * y_left)  # (C2: one array)
-    core = full[c0 : max(c0, c1 - 1) + 2]
-    best = float(core.max())
-    margin = _margin(resp.model, margin_dt) * abs(best)
-    k = c0 + np.flatnonzero(core >= best - margin)
-    left = np.where(k > 0, full[np.maximum(k - 1, 0)], -np.inf)
-    right = np.where(k < full.size - 1, full[np.minimum(k + 1, full.size - 1)], -np.inf)
-    keep = (full[k] >= left) & (full[k] >= right)
-    k = k[keep] if keep.any() else np.array([c0 + int(np.argmax(core))])
+    hi = min(max(c0, c1 - 1) + 1, y.size - 1)
+    margin = _margin(resp.model, margin_dt)
+    k, f = candidates(y, y_left, y_left is not y, float(sign), c0, hi, margin)  # (C2: one array)
     if k.size > MAX_CANDIDATES:
-        k = np.sort(k[np.argsort(-full[k], kind="stable")[:MAX_CANDIDATES]])
+        k = np.sort(k[np.argsort(-f, kind="stable")[:MAX_CANDIDATES]])
     return k
 
 
@@ -97,7 +93,9 @@ def extreme(
     half = top / (_SCAN - 1)
     offsets = np.linspace(-1.0, 1.0, _ZOOM_POINTS)
     at_near = resp._local(s_near, output, _ZOOM_POINTS)
-    for _ in range(_ZOOMS):  # each pass: the best of 33 points, then a window 8x narrower
+    if hasattr(at_near, "zoom"):  # a compiled evaluator runs the same passes itself
+        t_near, v_near = at_near.zoom(t_near, v_near, half, top, sign, offsets, _ZOOMS)
+    for _ in range(0 if hasattr(at_near, "zoom") else _ZOOMS):  # the best of 33 points, a window 8x narrower
         grid = np.clip(t_near[:, None] + half * offsets[None, :], 0.0, top)
         vals = sign * at_near(grid)
         jj = np.argmax(vals, axis=1)

@@ -1,0 +1,352 @@
+"""Compiled loops of the measured route (numba): each replaces a chain of numpy passes over the
+samples by one pass (issue 14 §7: the cost per chunk was numpy passes and per-call overhead).
+
+Every function here is the one implementation of its step on the hot path:
+
+* :func:`cubic_coefficients` -- the not-a-knot spline's polynomials (the tridiagonal solve as
+  LAPACK's ``dgtsv`` eliminates without pivoting, then the coefficients), one pass;
+* :func:`hold_pass` -- the exact modal recursion of :mod:`wrdyn.timedomain.hold`, the modal input
+  products and the outputs at every computation sample in one loop;
+* :func:`sos_filter` -- the 20 Hz low-pass (direct form II transposed, as ``scipy.signal.sosfilt``);
+* :func:`candidates` -- the sampled local maxima within a margin of the best (the peak search);
+* :func:`local_output` -- the exact output between samples (the peak search's evaluator), and
+  :func:`zoom`, the peak search's refinement passes on it;
+* :func:`tails` -- the largest and smallest values for the exact percentiles.
+
+Compiled with ``@njit(cache=True)``: no ``fastmath`` (IEEE rounding, the same numbers on every
+run), no ``parallel`` (one thread per task, as every assess task runs). The first call in a fresh
+installation compiles (a few seconds, once); the machine code is cached in ``__pycache__`` beside
+this file (or numba's user-wide cache where that is not writable) and loaded on later imports.
+This module imports numba: it is imported only by the routes that use it (not at CLI start-up).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = ["candidates", "cubic_coefficients", "hold_pass", "local_output", "sos_filter", "tails", "zoom"]
+
+_SERIES = np.array([1.0 / math.factorial(i + 4) for i in range(18)])  # phi_4's Taylor coefficients
+_FACT = np.array([1.0, 1.0, 2.0, 6.0])  # (j - 1)! for phi_j, j = 1..4
+
+
+@njit(cache=True)
+def cubic_coefficients(v, h):  # pragma: no cover - compiled
+    """``(c0, c1, c2, c3)`` of every grid step of the not-a-knot spline through ``v`` (n >= 4) on
+    a uniform grid of step ``h`` [m]: shape (n - 1, 4) (:mod:`wrdyn.excitations.reconstruct`)."""
+    n = v.size
+    hh = h * h
+    M = np.empty(n)
+    M[1] = (v[0] - 2.0 * v[1] + v[2]) / hh
+    M[n - 2] = (v[n - 3] - 2.0 * v[n - 2] + v[n - 1]) / hh
+    if n > 5:  # rows i = 2 .. n-3: M_{i-1} + 4 M_i + M_{i+1} = 6 r_i, the ends known
+        k = n - 4
+        d = np.empty(k)
+        b = np.empty(k)
+        for j in range(k):
+            i = j + 2
+            b[j] = 6.0 * ((v[i - 1] - 2.0 * v[i] + v[i + 1]) / hh)
+            d[j] = 4.0
+        b[0] -= M[1]
+        b[k - 1] -= M[n - 2]
+        for j in range(k - 1):  # dgtsv's elimination (no pivoting: diagonally dominant)
+            fact = 1.0 / d[j]
+            d[j + 1] = d[j + 1] - fact * 1.0
+            b[j + 1] = b[j + 1] - fact * b[j]
+        b[k - 1] = b[k - 1] / d[k - 1]
+        if k > 1:
+            b[k - 2] = (b[k - 2] - 1.0 * b[k - 1]) / d[k - 2]
+        for j in range(k - 3, -1, -1):
+            b[j] = (b[j] - 1.0 * b[j + 1] - 0.0 * b[j + 2]) / d[j]
+        for j in range(k):
+            M[j + 2] = b[j]
+    elif n == 5:
+        M[2] = (6.0 * ((v[1] - 2.0 * v[2] + v[3]) / hh) - M[1] - M[3]) / 4.0
+    M[0] = 2.0 * M[1] - M[2]
+    M[n - 1] = 2.0 * M[n - 2] - M[n - 3]
+    coef = np.empty((n - 1, 4))
+    for i in range(n - 1):
+        coef[i, 0] = v[i]
+        coef[i, 1] = (v[i + 1] - v[i]) / h - h * (2.0 * M[i] + M[i + 1]) / 6.0
+        coef[i, 2] = M[i] / 2.0
+        coef[i, 3] = (M[i + 1] - M[i]) / (6.0 * h)
+    return coef
+
+
+@njit(cache=True)
+def _sums(coef, kern, last_coef, last_kern, r, s, j):  # pragma: no cover - compiled
+    """``coef[s] . kern[r, :, j]`` (the last sample: ``s == len(coef)``, with the ``last_*``)."""
+    if s < coef.shape[0]:
+        return ((coef[s, 0] * kern[r, 0, j] + coef[s, 1] * kern[r, 1, j]) + coef[s, 2] * kern[r, 2, j]) + (
+            coef[s, 3] * kern[r, 3, j]
+        )
+    return (
+        (last_coef[0] * last_kern[r, 0] + last_coef[1] * last_kern[r, 1]) + last_coef[2] * last_kern[r, 2]
+    ) + (last_coef[3] * last_kern[r, 3])
+
+
+@njit(cache=True)
+def hold_pass(coef, kern, last_coef, last_kern, lam, q0, cw):  # pragma: no cover - compiled
+    """The modal recursion and the outputs at every sample.
+
+    ``coef`` (S, 4) and ``kern`` (R, 4, m) give ``R`` weighted sums of the input derivatives at
+    the ``m`` samples of each of the ``S`` steps, ``v_r = sum_p coef[s, p] kern[r, p, j]``
+    (``last_*``: the last sample, (4,) and (R, 4)). Rows ``2i, 2i + 1`` are the real and imaginary
+    parts of mode ``i``'s input (K = len(lam) modes), rows ``2K + o`` output ``o``'s direct terms.
+    ``q_{k+1} = lam q_k + v_k`` from ``q0``; output ``o`` is ``v_{2K+o, k} + sum_i Re(cw[o, i] q_ik)``
+    (summed in that order). One pass for the direct terms, then one per mode with its state in
+    registers (the recursion is bound by the latency of its multiply-add chain).
+    Returns ``(q (K, N), y (len(cw), N))``, ``N = S m + 1``.
+    """
+    S, m = coef.shape[0], kern.shape[2]
+    K, n_out = lam.size, cw.shape[0]
+    N = S * m + 1
+    q = np.empty((K, N), dtype=np.complex128)
+    y = np.empty((n_out, N))
+    for o in range(n_out):  # the direct terms first
+        for s in range(S + 1):
+            for j in range(m if s < S else 1):
+                y[o, s * m + j] = _sums(coef, kern, last_coef, last_kern, 2 * K + o, s, j)
+    for i in range(K):  # then each mode's recursion, adding its part of every output
+        lr, li = lam[i].real, lam[i].imag
+        a, b = q0[i].real, q0[i].imag
+        for s in range(S + 1):
+            for j in range(m if s < S else 1):
+                k = s * m + j
+                vr = _sums(coef, kern, last_coef, last_kern, 2 * i, s, j)
+                vi = _sums(coef, kern, last_coef, last_kern, 2 * i + 1, s, j)
+                q[i, k] = complex(a, b)
+                for o in range(n_out):
+                    y[o, k] += cw[o, i].real * a - cw[o, i].imag * b
+                a, b = vr + (lr * a - li * b), vi + (lr * b + li * a)
+    return q, y
+
+
+@njit(cache=True)
+def sos_filter(sos, x, zi):  # pragma: no cover - compiled
+    """``scipy.signal.sosfilt(sos, x, zi=zi)[0]``: second-order sections in cascade, each in direct
+    form II transposed, in the same operations. Two sections per pass, their states in registers
+    (the second's recursion overlaps the first's: each is bound by its own latency chain)."""
+    out = x.copy()
+    n_sec = sos.shape[0]
+    for s in range(0, n_sec, 2):
+        b0, b1, b2, a1, a2 = sos[s, 0], sos[s, 1], sos[s, 2], sos[s, 4], sos[s, 5]
+        z0, z1 = zi[s, 0], zi[s, 1]
+        if s + 1 == n_sec:
+            for k in range(out.size):
+                u = out[k]
+                yk = b0 * u + z0
+                z0 = b1 * u - a1 * yk + z1
+                z1 = b2 * u - a2 * yk
+                out[k] = yk
+            break
+        c0, c1, c2, e1, e2 = sos[s + 1, 0], sos[s + 1, 1], sos[s + 1, 2], sos[s + 1, 4], sos[s + 1, 5]
+        w0, w1 = zi[s + 1, 0], zi[s + 1, 1]
+        for k in range(out.size):
+            u = out[k]
+            yk = b0 * u + z0
+            z0 = b1 * u - a1 * yk + z1
+            z1 = b2 * u - a2 * yk
+            y2 = c0 * yk + w0
+            w0 = c1 * yk - e1 * y2 + w1
+            w1 = c2 * yk - e2 * y2
+            out[k] = y2
+    return out
+
+
+@njit(cache=True)
+def candidates(y, y_left, use_left, sign, lo, hi, margin):  # pragma: no cover - compiled
+    """Sample indices in ``lo .. hi`` (inclusive) where ``f = sign * y`` (with ``use_left``:
+    ``max(sign y, sign y_left)``) is within ``margin * |best|`` of its best there and a local
+    maximum (``>=`` both neighbours); ``[argmax]`` (the first) where none is. Returns
+    ``(indices, values f)``."""
+    n = y.size
+    best = -np.inf
+    arg = lo
+    for k in range(lo, hi + 1):
+        f = sign * y[k]
+        if use_left:
+            f = max(f, sign * y_left[k])
+        if f > best:
+            best, arg = f, k
+    floor = best - margin * abs(best)
+    out = np.empty(hi - lo + 1, dtype=np.int64)
+    val = np.empty(hi - lo + 1)
+    c = 0
+    for k in range(lo, hi + 1):
+        f = sign * y[k]
+        if use_left:
+            f = max(f, sign * y_left[k])
+        if f >= floor:
+            left = -np.inf
+            if k > 0:
+                left = sign * y[k - 1]
+                if use_left:
+                    left = max(left, sign * y_left[k - 1])
+            right = -np.inf
+            if k < n - 1:
+                right = sign * y[k + 1]
+                if use_left:
+                    right = max(right, sign * y_left[k + 1])
+            if f >= left and f >= right:
+                out[c], val[c] = k, f
+                c += 1
+    if c == 0:
+        out[0], val[0] = arg, best
+        c = 1
+    return out[:c], val[:c]
+
+
+@njit(cache=True)
+def _phis(z, series):  # pragma: no cover - compiled
+    """``phi_1..phi_4(z)`` as :func:`wrdyn.timedomain.hold._phi` for one complex ``z``."""
+    if abs(z) < 1.0:
+        p4 = series[series.size - 1] + 0j
+        for i in range(series.size - 2, -1, -1):
+            p4 = p4 * z + series[i]
+        p3 = 1.0 / 6.0 + z * p4
+        p2 = 0.5 + z * p3
+        return 1.0 + z * p2, p2, p3, p4
+    a = math.sin(z.imag / 2.0)  # numpy's complex expm1
+    e1 = complex(math.expm1(z.real) * math.cos(z.imag) - 2.0 * a * a, math.exp(z.real) * math.sin(z.imag))
+    p1 = e1 / z
+    p2 = (p1 - 1.0) / z
+    p3 = (p2 - 1.0 / 2.0) / z
+    p4 = (p3 - 1.0 / 6.0) / z
+    return p1, p2, p3, p4
+
+
+@njit(cache=True)
+def _factors(lam, beta, ta, ez, fac):  # pragma: no cover - compiled
+    """``exp(lam ta)`` and ``ta^(j+1) phi_(j+1)(lam ta) beta`` of every mode, into ``ez``, ``fac``."""
+    for i in range(lam.size):
+        z = lam[i] * ta
+        p = _phis(z, _SERIES)
+        ez[i] = np.exp(z)
+        for j in range(4):
+            fac[i, j] = math.pow(ta, j + 1.0) * p[j] * beta[i]
+
+
+@njit(cache=True)
+def local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared):  # pragma: no cover - compiled
+    """The exact output at offsets ``tau`` (S, T) [s] into S steps: ``xk`` (S, n) the states at
+    the step starts, ``d`` (4, S) the input derivatives there, ``(lam, W, Winv, beta)`` the modes
+    of ``A`` (:func:`wrdyn.timedomain.hold._modal_of`), ``c`` the output's row of ``C`` and
+    ``direct`` its ``(D, E, F)``. ``shared``: every step has the offsets of ``tau[0]`` (their
+    factors computed once). Returns (S, T)."""
+    S, T = tau.shape
+    n, K = W.shape
+    out = np.empty((S, T))
+    xq = np.empty(K, dtype=np.complex128)
+    q = np.empty(K, dtype=np.complex128)
+    ez = np.empty((T, K), dtype=np.complex128)
+    fac = np.empty((T, K, 4), dtype=np.complex128)
+    if shared:
+        for t in range(T):
+            _factors(lam, beta, tau[0, t], ez[t], fac[t])
+    for s in range(S):
+        for i in range(K):
+            acc = 0j
+            for j in range(n):
+                acc += xk[s, j] * Winv[i, j]
+            xq[i] = acc
+        d0, d1, d2, d3 = d[0, s], d[1, s], d[2, s], d[3, s]
+        for t in range(T):
+            ta = tau[s, t]
+            if not shared:
+                _factors(lam, beta, ta, ez[t], fac[t])
+            for i in range(K):
+                qi = ez[t, i] * xq[i]
+                for r in range(4):
+                    qi = qi + fac[t, i, r] * d[r, s]
+                q[i] = qi
+            x = 0.0
+            for j in range(n):
+                acc = 0j
+                for i in range(K):
+                    acc += q[i] * W[j, i]
+                x += acc.real * c[j]
+            t2 = ta * ta
+            eta = d0 + ta * d1 + t2 / 2.0 * d2 + t2 * ta / 6.0 * d3
+            deta = d1 + ta * d2 + t2 / 2.0 * d3
+            val = x + direct[0] * eta + direct[1] * deta
+            if direct[2] != 0.0:
+                val = val + direct[2] * (d2 + ta * d3)
+            out[s, t] = val
+    return out
+
+
+@njit(cache=True)
+def zoom(
+    lam, W, Winv, beta, c, direct, xk, d, t_near, v_near, half, top, sign, offsets, passes
+):  # pragma: no cover
+    """The zoom passes of :func:`wrdyn.timedomain.peaks.extreme` on the modal evaluator
+    (:func:`local_output`): each pass evaluates ``sign *`` the output at ``t + half * offsets``
+    (clipped to ``[0, top]``) around each candidate's best offset ``t``, keeps a strictly better
+    point (the first of equal ones), then narrows ``half`` 8-fold. Returns ``(t, value)``."""
+    S, T = t_near.size, offsets.size
+    t_near, v_near, half = t_near.copy(), v_near.copy(), half.copy()
+    grid = np.empty((S, T))
+    for _ in range(passes):
+        for s in range(S):
+            for t in range(T):
+                grid[s, t] = min(max(t_near[s] + half[s] * offsets[t], 0.0), top[s])
+        vals = local_output(lam, W, Winv, beta, c, direct, xk, d, grid, False)
+        for s in range(S):
+            jj = 0
+            for t in range(1, T):
+                if sign * vals[s, t] > sign * vals[s, jj]:
+                    jj = t
+            if sign * vals[s, jj] > v_near[s]:
+                t_near[s], v_near[s] = grid[s, jj], sign * vals[s, jj]
+            half[s] = half[s] / 8.0
+    return t_near, v_near
+
+
+@njit(cache=True)
+def _sift_down(heap, i, k):  # pragma: no cover - compiled
+    """Restore the min-heap ``heap[:k]`` below position ``i``."""
+    while True:
+        c = 2 * i + 1
+        if c >= k:
+            return
+        if c + 1 < k and heap[c + 1] < heap[c]:
+            c += 1
+        if heap[c] >= heap[i]:
+            return
+        heap[i], heap[c] = heap[c], heap[i]
+        i = c
+
+
+@njit(cache=True)
+def _heap_of(a, sign, k):  # pragma: no cover - compiled
+    heap = np.empty(k)
+    for i in range(k):
+        heap[i] = sign * a[i]
+    for i in range(k // 2 - 1, -1, -1):
+        _sift_down(heap, i, k)
+    return heap
+
+
+@njit(cache=True)
+def tails(a, k_top, k_bottom):  # pragma: no cover - compiled
+    """``(the k_top largest values of a, the k_bottom smallest)``, each sorted ascending: one pass
+    with two heaps of the best so far (a value enters only if it beats the heap's least).
+    Exactly the values of ``np.sort(np.partition(a, n - k)[n - k:])`` and
+    ``np.sort(np.partition(a, k - 1)[:k])``."""
+    n = a.size
+    kt, kb = max(0, min(k_top, n)), max(0, min(k_bottom, n))
+    top = _heap_of(a, 1.0, kt)
+    low = _heap_of(a, -1.0, kb)  # of -a: its least is the largest of the bottom values
+    for i in range(min(kt, kb), n):
+        f = a[i]
+        if i >= kt and kt > 0 and f > top[0]:
+            top[0] = f
+            _sift_down(top, 0, kt)
+        if i >= kb and kb > 0 and -f > low[0]:
+            low[0] = -f
+            _sift_down(low, 0, kb)
+    return np.sort(top), -np.sort(low)[::-1]
