@@ -19,6 +19,7 @@
 from __future__ import annotations
 
 import math
+import threading
 from contextlib import contextmanager
 from functools import lru_cache
 
@@ -133,32 +134,33 @@ def chunk_polynomials(
     return _slice_polynomials(values, float(step_m), reconstruction)[g0 - first : g1 - first]
 
 
-_SHARED: list = []  # inside shared_reconstruction(): [(values, step, reconstruction, polynomials)]
+_SHARED = threading.local()  # .slice inside shared_reconstruction(): (values, step, kind, polynomials)
 
 
 @contextmanager
 def shared_reconstruction():
     """Within this block, :func:`chunk_polynomials` reconstructs a slice once and shares it with
     every later call on the same values (a chunk task: several vehicles and speeds on one slice;
-    values compared by value, one pass, ~1 % of the spline). Not reentrant."""
-    _SHARED[:] = [None]
+    values compared by value, one pass, ~1 % of the spline). Per thread (a Dask worker may run
+    tasks in several threads); not reentrant."""
+    _SHARED.slice = None
     try:
         yield
     finally:
-        _SHARED.clear()
+        del _SHARED.slice
 
 
 def _slice_polynomials(values: np.ndarray, step_m: float, reconstruction: str) -> np.ndarray:
     """:func:`segment_polynomials` of the whole slice (shared within :func:`shared_reconstruction`)."""
-    if not _SHARED:
+    if not hasattr(_SHARED, "slice"):
         return segment_polynomials(values, step_m, reconstruction)
-    if _SHARED[0] is not None:
-        v, h, kind, coef = _SHARED[0]
+    if _SHARED.slice is not None:
+        v, h, kind, coef = _SHARED.slice
         if h == step_m and kind == reconstruction and v.shape == values.shape and np.array_equal(v, values):
             return coef
     coef = segment_polynomials(values, step_m, reconstruction)
     coef.flags.writeable = False
-    _SHARED[0] = (np.array(values, dtype=float), step_m, reconstruction, coef)
+    _SHARED.slice = (np.array(values, dtype=float), step_m, reconstruction, coef)
     return coef
 
 
