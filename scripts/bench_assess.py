@@ -13,9 +13,11 @@ lengths, not by the network length (compare two --km).
 
 ``--compute`` runs one ``--compute-km`` section in this process (no Dask, no file reading) for each
 model at the three speeds (BLAS pinned to one thread, as in every file task), and reports the best
-of ``--repeat`` runs as wall and CPU ms per km-case (one km for one vehicle at one speed; CPU time
-because the machine is shared) and the projection for 100 000 km x 9 vehicle-speed cases on this
-machine's cores (``os.cpu_count()``), assuming the cases spread evenly over the cores.
+of ``--repeat`` runs (after one warm-up call, timed as ``first_call_s``: it loads the compiled
+kernels from numba's cache, or compiles them in a fresh installation) as wall and CPU ms per
+km-case (one km for one vehicle at one speed; CPU time because the machine is shared) and the
+projection for 100 000 km x 9 vehicle-speed cases on this machine's cores (``os.cpu_count()``),
+assuming the cases spread evenly over the cores.
     python scripts/bench_assess.py --parse-only       # parse ms/km of the recording reader
 
 The parse figures time the whole reader path a user runs (``read_sections``: the file read by
@@ -65,10 +67,14 @@ def compute_figures(km: float, step_m: float, speeds: list[float], repeat: int, 
         plans = [run_plan(Vehicle(model, model=model), v / 3.6, step_m) for v in speeds]
         chunk = max(1, round(chunk_m / step_m))
         with one_thread():  # as every file task of wrdyn assess runs (BLAS/OpenMP: one thread)
-            assess_section(section, plans, chunk)  # warm the caches (plans, imports)
-            wall, cpu = _best(lambda plans=plans, chunk=chunk: assess_section(section, plans, chunk), repeat)
+            # warm the caches (plans, imports; the compiled kernels: loaded, or compiled once)
+            run = lambda plans=plans, chunk=chunk: assess_section(section, plans, chunk)  # noqa: E731
+            first_wall, first_cpu = _best(run, 1)
+            wall, cpu = _best(run, repeat)
         ms, cpu_ms = (1e3 * t / (km * len(plans)) for t in (wall, cpu))
         out["models"][model] = {
+            "first_call_s": first_wall,
+            "first_call_cpu_s": first_cpu,
             "ms_per_km_case": ms,
             "cpu_ms_per_km_case": cpu_ms,
             "substeps": [p.substeps for p in plans],
