@@ -159,7 +159,6 @@ def _slice_polynomials(values: np.ndarray, step_m: float, reconstruction: str) -
         if h == step_m and kind == reconstruction and v.shape == values.shape and np.array_equal(v, values):
             return coef
     coef = segment_polynomials(values, step_m, reconstruction)
-    coef.flags.writeable = False
     _SHARED.slice = (np.array(values, dtype=float), step_m, reconstruction, coef)
     return coef
 
