@@ -158,7 +158,13 @@ def _candidates_reference(y, y_left, sign, c0, c1, margin):
 def test_candidates_are_the_numpy_route(left, sign):
     y = np.round(np.cumsum(RNG.normal(size=3000)), 1)  # rounded: plateaus and ties
     y_left = y + RNG.normal(size=y.size) * 0.05 if left else y
-    for c0, c1, margin in ((0, 3000, 0.05), (17, 2500, 0.2), (100, 101, 0.0), (2990, 2999, 0.5), (5, 900, 1.5)):
+    for c0, c1, margin in (
+        (0, 3000, 0.05),
+        (17, 2500, 0.2),
+        (100, 101, 0.0),
+        (2990, 2999, 0.5),
+        (5, 900, 1.5),
+    ):
         hi = min(max(c0, c1 - 1) + 1, y.size - 1)
         k, f = kernel.candidates(y, y_left, left, sign, c0, hi, margin)
         ref = _candidates_reference(y, y_left, sign, c0, c1, margin)
