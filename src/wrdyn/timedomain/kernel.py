@@ -77,15 +77,37 @@ def cubic_coefficients(v, h):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _sums(coef, kern, last_coef, last_kern, r, s, j):  # pragma: no cover - compiled
-    """``coef[s] . kern[r, :, j]`` (the last sample: ``s == len(coef)``, with the ``last_*``)."""
-    if s < coef.shape[0]:
-        return ((coef[s, 0] * kern[r, 0, j] + coef[s, 1] * kern[r, 1, j]) + coef[s, 2] * kern[r, 2, j]) + (
-            coef[s, 3] * kern[r, 3, j]
-        )
-    return (
-        (last_coef[0] * last_kern[r, 0] + last_coef[1] * last_kern[r, 1]) + last_coef[2] * last_kern[r, 2]
-    ) + (last_coef[3] * last_kern[r, 3])
+def _last(last_coef, last_kern, r):  # pragma: no cover - compiled
+    """``last_coef . last_kern[r]``: a weighted sum at the last sample."""
+    c, w = last_coef, last_kern
+    return ((c[0] * w[r, 0] + c[1] * w[r, 1]) + c[2] * w[r, 2]) + c[3] * w[r, 3]
+
+
+@njit(cache=True)
+def _mode_pass(coef, kern, last_coef, last_kern, i, lam, q0, cw, q, y):  # pragma: no cover - compiled
+    """Mode ``i``'s recursion over every sample into ``q[i]``, adding its part to every output
+    ``y`` (its kernel values gathered per substep first, its state in registers)."""
+    S, m = coef.shape[0], kern.shape[2]
+    kt = np.empty((m, 8))
+    for j in range(m):
+        for p in range(4):
+            kt[j, p], kt[j, 4 + p] = kern[2 * i, p, j], kern[2 * i + 1, p, j]
+    lr, li = lam[i].real, lam[i].imag
+    a, b = q0[i].real, q0[i].imag
+    for s in range(S):
+        c0, c1, c2, c3 = coef[s, 0], coef[s, 1], coef[s, 2], coef[s, 3]
+        for j in range(m):
+            k = s * m + j
+            vr = ((c0 * kt[j, 0] + c1 * kt[j, 1]) + c2 * kt[j, 2]) + c3 * kt[j, 3]
+            vi = ((c0 * kt[j, 4] + c1 * kt[j, 5]) + c2 * kt[j, 6]) + c3 * kt[j, 7]
+            q[i, k] = complex(a, b)
+            for o in range(cw.shape[0]):
+                y[o, k] += cw[o, i].real * a - cw[o, i].imag * b
+            a, b = vr + (lr * a - li * b), vi + (lr * b + li * a)
+    k = S * m  # the last sample: no step after it
+    q[i, k] = complex(a, b)
+    for o in range(cw.shape[0]):
+        y[o, k] += cw[o, i].real * a - cw[o, i].imag * b
 
 
 @njit(cache=True)
@@ -107,21 +129,14 @@ def hold_pass(coef, kern, last_coef, last_kern, lam, q0, cw):  # pragma: no cove
     q = np.empty((K, N), dtype=np.complex128)
     y = np.empty((n_out, N))
     for o in range(n_out):  # the direct terms first
-        for s in range(S + 1):
-            for j in range(m if s < S else 1):
-                y[o, s * m + j] = _sums(coef, kern, last_coef, last_kern, 2 * K + o, s, j)
+        r = 2 * K + o
+        for j in range(m):
+            w0, w1, w2, w3 = kern[r, 0, j], kern[r, 1, j], kern[r, 2, j], kern[r, 3, j]
+            for s in range(S):
+                y[o, s * m + j] = ((coef[s, 0] * w0 + coef[s, 1] * w1) + coef[s, 2] * w2) + coef[s, 3] * w3
+        y[o, N - 1] = _last(last_coef, last_kern, r)
     for i in range(K):  # then each mode's recursion, adding its part of every output
-        lr, li = lam[i].real, lam[i].imag
-        a, b = q0[i].real, q0[i].imag
-        for s in range(S + 1):
-            for j in range(m if s < S else 1):
-                k = s * m + j
-                vr = _sums(coef, kern, last_coef, last_kern, 2 * i, s, j)
-                vi = _sums(coef, kern, last_coef, last_kern, 2 * i + 1, s, j)
-                q[i, k] = complex(a, b)
-                for o in range(n_out):
-                    y[o, k] += cw[o, i].real * a - cw[o, i].imag * b
-                a, b = vr + (lr * a - li * b), vi + (lr * b + li * a)
+        _mode_pass(coef, kern, last_coef, last_kern, i, lam, q0, cw, q, y)
     return q, y
 
 
