@@ -26,9 +26,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
-from .grid import grid_response
+from .grid import grid_response, lowpass_force
 from .hold import HoldResponse, _by_output_at, hold_blocks
 from .statespace import StateSpace, as_state_space
 
@@ -240,5 +239,5 @@ def wheels_grid_response(
     dq = resp.y[i_dq]
     filt = None
     if sos is not None:
-        filt = scipy.signal.sosfilt(sos, dq, zi=scipy.signal.sosfilt_zi(sos) * dq[0])[0]
+        filt = lowpass_force(sos, dq)
     return resp, i_dq, dq, filt
