@@ -45,6 +45,7 @@ def _refused(capsys, argv: list[str], flag: str) -> str:
         ("random --track-length-m 300 --speed-kmh 0.0001,200 --json", "--speed-kmh"),
         ("random --track-length-m 300 --speed-kmh 0.01,200 --json", "--speed-kmh 0.01"),
         ("rms --speed-kmh 1:2:10000000000 --json", "--speed-kmh"),
+        ("psd --f-hz 0:100:2000000 --json", "--f-hz"),  # one case's arrays, held at once
         # Python exceptions that reached the user
         ("spectrum --omega-c 1e308 --json", "--omega-c"),
         ("frf --points inf --json", "--points"),

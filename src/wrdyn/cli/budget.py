@@ -1,7 +1,8 @@
 """The work budget, in the user's words: the flag that made the work large.
 
-Sweeps: :func:`check_case_budget` (cases) and :func:`check_array_budget` (cases x points), before
-any case is computed. Time histories: the library refuses a history above the sample budget
+Sweeps: :func:`check_case_budget` (cases) before any case is computed; the cases stream, so their
+number is bounded only by it. One case's arrays are held at once: :func:`check_case_points` bounds
+them (``--points``, ``psd --f-hz``). Time histories: the library refuses a history above the sample budget
 before allocating it (:class:`wrdyn.validation.WorkTooLarge`: samples = duration / step); this names the
 flag behind the larger of the two factors: the duration (a low ``--speed-kmh``, a long track)
 or the step (a fast mode of the system: the stiffness, mass or damping flags given).
@@ -17,18 +18,18 @@ from ..validation import WorkTooLarge
 from .parsing import CliError
 
 __all__ = [
-    "MAX_ARRAY_VALUES",
+    "MAX_CASE_POINTS",
     "REFERENCE_DURATION_S",
     "REFERENCE_STEP_S",
-    "check_array_budget",
     "check_case_budget",
+    "check_case_points",
     "system_flags_given",
     "work_budget",
 ]
 
-#: Largest number of values in all the arrays of one command's cases together (cases x points):
-#: the work budget of ``frf`` and ``psd --f-hz``, checked before any is computed.
-MAX_ARRAY_VALUES = 10_000_000
+#: Largest number of points in one case's arrays (held at once, with their text): ``--points``
+#: and ``psd --f-hz``. The cases of a sweep stream, so their number is bounded separately.
+MAX_CASE_POINTS = 1_000_000
 
 #: What an ordinary run has: a history of about a minute at a step of about 10 microseconds. The
 #: factor of a refused history that exceeds its reference more is the one the message blames.
@@ -73,12 +74,12 @@ def work_budget(
         raise CliError(f"{flag}: {exc}; {hint}") from None
 
 
-def check_array_budget(n_cases: int, n_points: int, flag: str) -> None:
-    """Refuse, naming ``flag``, more than :data:`MAX_ARRAY_VALUES` values in a command's arrays."""
-    if n_cases * n_points > MAX_ARRAY_VALUES:
+def check_case_points(n_points: int, flag: str) -> None:
+    """Refuse, naming ``flag``, more than :data:`MAX_CASE_POINTS` points in one case's arrays."""
+    if n_points > MAX_CASE_POINTS:
         raise CliError(
-            f"{flag}: {n_cases} cases x {n_points} points = {n_cases * n_points:.3g} values, above the "
-            f"work budget of {MAX_ARRAY_VALUES:.3g}; ask for fewer points or fewer cases"
+            f"{flag}: {n_points} points in one case, above the work budget of {MAX_CASE_POINTS:,} "
+            "points a case (its arrays are held at once); ask for fewer points"
         )
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from ..validation import Domain
+from .budget import MAX_CASE_POINTS
 
 __all__ = ["FLAG_DOMAINS", "MIN_SPECTRAL_LINES", "TEXT_FLAGS", "domain"]
 
@@ -33,7 +34,9 @@ FLAG_DOMAINS: dict[str, Domain] = {
     "--f-max-hz (rms)": Domain(0.0, math.inf, "Hz", "inf: the whole frequency axis", low_open=True),
     "--f-min-hz": Domain(0.0, 1e4, "Hz", _FREQ),
     "--f-hz": Domain(0.0, 1e4, "Hz", _FREQ),
-    "--points": Domain(2, 1_000_000, "", "at least 2 frequencies; at most the work budget", integer=True),
+    "--points": Domain(
+        2, MAX_CASE_POINTS, "", "at least 2 frequencies; at most the work budget", integer=True
+    ),
     "--wavenumber-rad-m": Domain(2 * math.pi / 1e4, 2 * math.pi / 1e-3, "rad/m", _WAVE),
     "--wavenumber-cycle-m": Domain(1e-4, 1e3, "cycle/m", _WAVE),
     "--A": Domain(

@@ -17,6 +17,7 @@ import numpy as np
 from .. import frequency as fr
 from ..spectra import ALIASES, SPECTRA, list_spectra
 from ..units import KMH
+from .budget import check_case_points
 from .commands import COMMANDS, Command
 from .domains import domain
 from .grid import ValueGrid, speed_grid, speed_pairs
@@ -175,6 +176,7 @@ def _run_psd(args: argparse.Namespace) -> int:
     f_eval = None
     if args.f_hz is not None:
         f_eval = flag_values(args.f_hz, "--f-hz", domain("--f-hz"))
+        check_case_points(len(f_eval), "--f-hz")
         for kmh, v in speeds:
             check_in_band(spec, TWO_PI * np.asarray(f_eval) / v, "--f-hz", f" (f/V at {kmh:g} km/h)")
     f_max = _f_max(args.f_max_hz, allow_inf=False)
