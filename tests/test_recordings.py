@@ -357,3 +357,58 @@ def test_a_file_of_several_pyarrow_blocks_reads_as_one(tmp_path, monkeypatch):
     for a, b in zip(one.pieces, two.pieces, strict=True):
         assert a.section == b.section and np.array_equal(a.values_m, b.values_m)
         assert np.array_equal(a.position_m, b.position_m)
+
+
+def test_marked_whitespace_has_the_fields_of_the_collapsed_bytes(monkeypatch):
+    # mark_whitespace (the fast form pyarrow reads) against collapse_whitespace (the definition):
+    # per line the same fields once pyarrow's trim of the spaces is applied; blocks of 5 bytes too
+    from wrdyn.excitations import whitespace
+    from wrdyn.excitations.whitespace import MARK, collapse_whitespace, mark_whitespace
+
+    def fields(buf: bytes, sep: bytes) -> list[list[bytes]]:
+        lines = [ln.rstrip(b"\r") for ln in buf.split(b"\n")]
+        return [[f.strip(b" ") for f in ln.split(sep)] if ln.strip(b" ") else [] for ln in lines]
+
+    rng = np.random.default_rng(11)
+    for block in (whitespace._BLOCK, 5):
+        monkeypatch.setattr(whitespace, "_BLOCK", block)
+        for _ in range(300):
+            buf = bytes(rng.choice(list(b"   \t\t\n\r1.-a"), size=int(rng.integers(1, 40))).tolist())
+            buf = buf.replace(b"\r", b"\r\n")
+            marked = mark_whitespace(buf)
+            assert marked is not None and marked.size == len(buf), buf
+            assert fields(marked.tobytes(), MARK.encode()) == fields(collapse_whitespace(buf), b" "), buf
+    assert mark_whitespace(b'1 "2"\n') is None and mark_whitespace(b"1 2" + MARK.encode()) is None
+
+
+def test_both_whitespace_routes_read_the_same_bits(tmp_path, monkeypatch):
+    # a messy export (tabs, trailing blanks, lines of blanks, comments, CRLF, NaN, decimal commas)
+    # read through mark_whitespace and through collapse_whitespace: the same pieces bit for bit,
+    # and the same line-numbered message for a bad line
+    from wrdyn.excitations import csvtable
+
+    rng = np.random.default_rng(5)
+    rows = [f" \t{0.25 * i:.2f}  \t {rng.normal():.4f}   {rng.normal():.5e}\t \r\n" for i in range(300)]
+    rows[40] = " 10.00   NaN  nan\r\n"
+    rows[120] = "   \t \r\n# a remark\r\n"
+    text = "  x_m   left_mm  right_mm  # units\r\n" + "".join(rows)
+    good = _write(tmp_path, "messy.txt", text)
+    comma = _write(tmp_path, "comma.txt", text.replace(".", ","))
+    bad = _write(tmp_path, "bad.txt", text.replace("\t50.00 ", "\t50.00 x "))  # row 200: line 203
+    fmt = RecordingFormat(delimiter="whitespace")
+
+    def read_all():
+        recs = [read_recording(good, fmt), read_recording(comma, RecordingFormat(delimiter="whitespace"))]
+        with pytest.raises(RecordingError) as err:
+            read_recording(bad, fmt)
+        return recs, str(err.value)
+
+    fast, fast_err = read_all()
+    monkeypatch.setattr(csvtable, "mark_whitespace", lambda buf: None)  # the collapsed route only
+    slow, slow_err = read_all()
+    assert fast_err == slow_err and "bad.txt line 203: expected 3 numbers, got 4 fields" in fast_err
+    for a, b in zip(fast, slow, strict=True):
+        assert len(a.pieces) == len(b.pieces) == 4
+        for p, q in zip(a.pieces, b.pieces, strict=True):
+            assert p.position_m.tobytes() == q.position_m.tobytes()
+            assert p.values_m.tobytes() == q.values_m.tobytes() and p.gaps == q.gaps

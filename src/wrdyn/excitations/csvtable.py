@@ -7,8 +7,10 @@ later check that finds a bad row, is reported as ``"<file> line <n>: <problem>"`
 numbers are found by a scan of the lines that runs only when there is an error to report.
 
 Whitespace-delimited files (columns separated by runs of spaces or tabs, as track recording
-exports write them) are turned into single-space-delimited bytes first (:func:`collapse_whitespace`:
-numpy passes over the bytes, every line break kept), then read by pyarrow in the same way.
+exports write them) are read by pyarrow too, as :mod:`.whitespace` delimits them: the first blank
+after each field marked (:func:`mark_whitespace`, numpy passes, no compaction), or where that
+could read differently (a quote, a text column, a row pyarrow refuses) each run collapsed to one
+space (:func:`collapse_whitespace`); the same numbers and the same messages either way.
 
 pyarrow runs on one thread (``use_threads=False``): ``wrdyn assess`` runs one task per core, and
 arrow's own thread pool is not one of the pools that the one-thread-per-task rule pins
@@ -24,7 +26,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-import numpy as np
+from .whitespace import MARK, collapse_whitespace, mark_whitespace
 
 __all__ = [
     "NULLS",
@@ -33,6 +35,7 @@ __all__ = [
     "RecordingError",
     "collapse_whitespace",
     "detect_format",
+    "mark_whitespace",
     "open_table",
     "read_columns",
     "split_fields",
@@ -83,26 +86,6 @@ def header_fields(text: str, delimiter: str) -> list[str]:
         else:
             out.append(f)
     return out
-
-
-_TAB_TO_SPACE = bytes.maketrans(b"\t", b" ")
-
-
-def collapse_whitespace(buf: bytes) -> bytes:
-    """``buf`` with every run of spaces and tabs one space, none at the start or end of a line.
-
-    Line breaks are kept (line numbers stay those of the file). Two numpy passes over the bytes:
-    the first blank of each run is kept, then a blank beside a line break or at either end goes.
-    """
-    a = np.frombuffer(buf.translate(_TAB_TO_SPACE), np.uint8)
-    blank = a == 32
-    keep = np.ones(a.size, bool)
-    keep[1:] = ~(blank[1:] & blank[:-1])
-    b = a[keep]
-    drop = b == 32
-    brk = (b == 10) | (b == 13)
-    drop[1:-1] &= brk[:-2] | brk[2:]
-    return b[~drop].tobytes()
 
 
 #: Fields read as NaN (a gap) in a number column, as pyarrow's ``null_values``.
@@ -288,18 +271,18 @@ def open_table(path: str, delimiter: str | None = None, decimal: str | None = No
         decimal,
         {},
         0,
-        _body(raw, start, delimiter),
+        _body(raw, start),
     )
 
 
-def _body(raw: bytes, start: int, delimiter: str) -> bytes | memoryview:
+def _body(raw: bytes, start: int) -> bytes | memoryview:
     """The bytes pyarrow reads: from ``start`` (after the header), no comments, one delimiter.
 
-    Without comments or whitespace delimiters it is a view of ``raw`` (no copy of the file).
+    Without comments it is a view of ``raw`` (no copy of the file). Whitespace-delimited bytes
+    are kept as written here (the messages split their lines); :func:`read_columns` gives pyarrow
+    its delimited form.
     """
     comments = raw.find(b"#", start) >= 0
-    if delimiter == WHITESPACE:
-        return collapse_whitespace(strip_comments(raw[start:]) if comments else raw[start:])
     return strip_comments(raw[start:]) if comments else memoryview(raw)[start:]
 
 
@@ -313,19 +296,9 @@ def _line_start(buf: bytes, after: int) -> int:
 MAX_BLOCK_BYTES = 1 << 28
 
 
-def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence[int] = ()) -> CsvTable:
-    """``table`` with the columns ``numeric`` (float64) and ``text_columns`` (dictionary) parsed.
-
-    pyarrow reads the bytes after the header in one pass, each column straight into its type (no
-    type inference): float64 for numbers, where an empty field or ``NaN`` reads as NaN, and
-    dictionary-encoded strings for text (a section id: one code per row, the ids once). A line
-    pyarrow refuses is named by :func:`_diagnose`.
-    """
+def _arrow_read(data, delimiter: str, names: list[str], types: dict, include: list[str], decimal: str):
+    """``(pyarrow table or None, the line numbers of rows it refused)`` of ``data``."""
     pa, pc = _pyarrow()
-    names = [f"c{i}" for i in range(table.n_fields)]
-    text_type = pa.dictionary(pa.int32(), pa.string())
-    types = {names[i]: pa.float64() for i in numeric} | {names[i]: text_type for i in text_columns}
-    body = table.body
     bad: list[int] = []
 
     def invalid(row) -> str:
@@ -333,25 +306,51 @@ def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence
             bad.append(row.number)
         return "skip"
 
-    block = max(1 << 20, min(len(body) + 1, MAX_BLOCK_BYTES))
+    block = max(1 << 20, min(len(data) + 1, MAX_BLOCK_BYTES))
     try:
         parsed = pc.read_csv(
-            pa.py_buffer(body),
+            pa.py_buffer(data),
             read_options=pc.ReadOptions(column_names=names, use_threads=False, block_size=block),
-            parse_options=pc.ParseOptions(
-                delimiter=" " if table.delimiter == WHITESPACE else table.delimiter,
-                invalid_row_handler=invalid,
-            ),
+            parse_options=pc.ParseOptions(delimiter=delimiter, invalid_row_handler=invalid),
             convert_options=pc.ConvertOptions(
                 column_types=types,
-                include_columns=[names[i] for i in sorted({*numeric, *text_columns})],
-                decimal_point=table.decimal,
+                include_columns=include,
+                decimal_point=decimal,
                 null_values=list(NULLS),
                 strings_can_be_null=False,
             ),
         )
     except (pa.ArrowInvalid, UnicodeDecodeError):
         parsed = None
+    return parsed, bad
+
+
+def read_columns(table: CsvTable, numeric: Sequence[int], text_columns: Sequence[int] = ()) -> CsvTable:
+    """``table`` with the columns ``numeric`` (float64) and ``text_columns`` (dictionary) parsed.
+
+    pyarrow reads the bytes after the header in one pass, each column straight into its type (no
+    type inference): float64 for numbers, where an empty field or ``NaN`` reads as NaN, and
+    dictionary-encoded strings for text (a section id: one code per row, the ids once). A
+    whitespace-delimited body is read as :func:`mark_whitespace` gives it, else (and wherever
+    pyarrow refuses that) as :func:`collapse_whitespace` gives it. A line pyarrow refuses is named
+    by :func:`_diagnose`.
+    """
+    pa, _ = _pyarrow()
+    names = [f"c{i}" for i in range(table.n_fields)]
+    text_type = pa.dictionary(pa.int32(), pa.string())
+    types = {names[i]: pa.float64() for i in numeric} | {names[i]: text_type for i in text_columns}
+    read = dict(names=names, types=types, decimal=table.decimal)
+    read["include"] = [names[i] for i in sorted({*numeric, *text_columns})]
+    parsed, bad, body = None, [], table.body
+    if table.delimiter == WHITESPACE:
+        # pyarrow does not trim text fields: a section id is read from the collapsed bytes
+        marked = None if text_columns or table.n_fields < 2 else mark_whitespace(body)
+        if marked is not None:
+            parsed, bad = _arrow_read(marked, MARK, **read)
+        if parsed is None or bad:
+            parsed, bad = _arrow_read(collapse_whitespace(bytes(body)), " ", **read)
+    else:
+        parsed, bad = _arrow_read(body, table.delimiter, **read)
     if parsed is None or bad:
         exc = _diagnose(table, numeric)
         if exc is None and not any(ln.strip() for ln in table.body_lines()):
