@@ -65,6 +65,7 @@ def mark_whitespace(buf: bytes | memoryview) -> np.ndarray | None:
     out = np.empty_like(a)
     out[0] = a[0]
     ends = a[-1] == _SPACE  # a run of blanks at the end
+    crs = b"\r" in data
     blank, brk, gap = (np.empty(_BLOCK + 2, bool) for _ in range(3))
     for lo in range(1, a.size, _BLOCK):
         hi = min(lo + _BLOCK, a.size)
@@ -74,7 +75,8 @@ def mark_whitespace(buf: bytes | memoryview) -> np.ndarray | None:
         b, r, g = blank[:k], brk[:k], gap[:k]
         np.equal(w, _SPACE, out=b)
         np.equal(w, _LF, out=r)
-        np.logical_or(r, np.equal(w, _CR, out=g), out=r)
+        if crs:  # a carriage return is a line break too (two more passes only where one is)
+            np.logical_or(r, np.equal(w, _CR, out=g), out=r)
         np.logical_or(b, r, out=g)
         ends = ends or bool(np.logical_and(b[:-1], r[1:], out=r[1:]).any())
         sep = np.greater(b[1 : m + 1], g[:m], out=r[:m])  # a blank after a field's last character
