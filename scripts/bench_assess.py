@@ -24,8 +24,9 @@ The parse figures time the whole reader path a user runs (``read_sections``: the
 pyarrow, the columns and units found, the checks, the resampling) on a 50 km recording at 0.25 m
 in four spellings: plain, semicolons with decimal commas and km chainage, a section column with
 two channels (per km of track, and per km of one channel), and columns aligned by runs of spaces
-(whitespace-delimited); best of ``--parse-repeat``, wall and CPU time, with the 1-minute load
-average before and after.
+(whitespace-delimited; also its two steps alone: the marking of the delimiters and pyarrow on the
+marked bytes); best of ``--parse-repeat``, wall and CPU time, with the 1-minute load average
+before and after.
 """
 
 from __future__ import annotations
@@ -160,6 +161,34 @@ def _pyarrow_alone(path: str, threads: bool = False, two_channels: bool = False)
     pc.read_csv(path, read_options=opts, convert_options=pc.ConvertOptions(column_types=types))
 
 
+def _whitespace_steps(path: str, repeat: int) -> dict[str, tuple[float, float]]:
+    """Best wall and CPU time [s] of the whitespace reader's two steps on ``path``: the marking of
+    the delimiters (numpy) and pyarrow reading the marked bytes (two float columns, one thread,
+    the reader's options)."""
+    import pyarrow as pa
+    import pyarrow.csv as pc
+
+    from wrdyn.excitations.csvtable import NULLS, open_table
+    from wrdyn.excitations.whitespace import MARK, mark_whitespace
+
+    body = open_table(path).body
+    marked = mark_whitespace(body)
+    names = ["x", "v"]
+    opts = pc.ReadOptions(column_names=names, use_threads=False, block_size=marked.size + 1)
+    convert = pc.ConvertOptions(  # as the reader converts: its null spellings, no inference
+        column_types=dict.fromkeys(names, pa.float64()), null_values=list(NULLS), strings_can_be_null=False
+    )
+    parse = pc.ParseOptions(delimiter=MARK)
+
+    def arrow() -> None:
+        pc.read_csv(pa.py_buffer(marked), read_options=opts, parse_options=parse, convert_options=convert)
+
+    return {
+        "whitespace_marking": _best(lambda: mark_whitespace(body), repeat),
+        "pyarrow_alone_whitespace_marked": _best(arrow, repeat),
+    }
+
+
 def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
     """Parse time [ms per km] of the whole reader path (file -> resampled Sections), best of ``repeat``.
 
@@ -191,6 +220,10 @@ def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
                 wall, cpu = _best(lambda path=path: _pyarrow_alone(path, threads=True), repeat)
                 out["parse_ms_per_km_pyarrow_alone_threads"] = 1e3 * wall / km
                 out["parse_cpu_ms_per_km_pyarrow_alone_threads"] = 1e3 * cpu / km
+            if name == "whitespace_aligned":  # its two steps: the marking, pyarrow on the marked bytes
+                for key, (wall, cpu) in _whitespace_steps(path, repeat).items():
+                    out[f"parse_ms_per_km_{key}"] = 1e3 * wall / km
+                    out[f"parse_cpu_ms_per_km_{key}"] = 1e3 * cpu / km
             if name == "section_two_channels":
                 wall, cpu = _best(lambda path=path: _pyarrow_alone(path, two_channels=True), repeat)
                 out["parse_ms_per_km_pyarrow_alone_section_two_channels"] = 1e3 * wall / km
