@@ -171,8 +171,8 @@ def test_speed_column(tmp_path, capsys):
     ("text", "line", "fragment"),
     [
         ("a;b\n0,0;1,0\n0,25;x\n", 3, "expected 2 numbers, got 'x'"),
-        ("# c\nposition_m;irregularity_mm;speed_kmh\n0;0;80\n1;0;-5\n", 4, "speed must be a number > 0"),
-        ("position_m,irregularity_mm\n0,0\n\n1,0\n0.5,0\n", 5, "does not increase"),
+        ("# c\nposition_m;irregularity_mm;speed_kmh\n0;0;80\n1;0;-5\n", 4, "number > 0, got -5.0"),
+        ("position_m,irregularity_mm\n0,0\n\n1,0\n0.5,0\n", 5, "0.5 m does not increase (previous 1.0 m)"),
         ("position_m,irregularity_mm\n2,0\n1,0\n1.5,0\n", 4, "does not decrease"),
         ("x,y,w\n0,0,0\n", 1, "no irregularity column"),
         ("x,y,z\n0,0\n", 2, "expected 3 fields, got 2 fields"),

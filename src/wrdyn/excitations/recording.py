@@ -176,7 +176,8 @@ def _check_positions(t: CsvTable, where: str, rows, x: np.ndarray, max_gap_m) ->
     if bad.size:
         k = int(bad[0]) + 1
         word = "decrease" if falling else "increase"
-        raise t.error(_row(rows, k), f"{where}position {x[k]!r} m does not {word} (previous {x[k - 1]!r} m)")
+        here, before = float(x[k]), float(x[k - 1])  # repr of a float, not of a numpy scalar
+        raise t.error(_row(rows, k), f"{where}position {here!r} m does not {word} (previous {before!r} m)")
     if max_gap_m is not None:
         over = np.flatnonzero(np.abs(d) > max_gap_m)
         if over.size:
@@ -303,13 +304,13 @@ def read_recording(
         speed_all = t.columns[spd]
         bad = _first(~(speed_all > 0) | np.isinf(speed_all))
         if bad is not None:
-            raise t.error(bad, f"speed must be a number > 0, got {t.columns[spd][bad]!r}")
+            raise t.error(bad, f"speed must be a number > 0, got {float(t.columns[spd][bad])!r}")
     scale = LENGTH_UNITS[units["irregularity"]]
     channel_values = [t.columns[i] * scale if scale != 1.0 else t.columns[i] for i in chans]
     for v in channel_values:
         bad = _first(np.isinf(v))
         if bad is not None:
-            raise t.error(bad, f"irregularity value {v[bad]!r} is not finite")
+            raise t.error(bad, f"irregularity value {float(v[bad])!r} is not finite")
     pieces, warnings = [], []
     for sid, rows in _sections(t, sec):  # rows: a slice (a view, no copy) or an index array
         where = f"section {sid}: " if sec is not None else ""
