@@ -123,40 +123,20 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
     where the speed varies along the section.
     """
     positions, systems = _wheel_systems(plan.vehicle)
-    if plan.step_speeds_m_s is not None and len(systems) > 1:  # every wheel at the reference's speeds
-        resp, i_dq, dq, filt = varying_wheels_response(
-            systems,
-            positions,
-            values,
-            first,
-            n_points,
-            g0,
-            g1,
-            step_m=plan.step_m,
-            step_speeds_m_s=plan.step_speeds_m_s[g0:g1],
-            substeps=plan.substeps,
-            reconstruction=plan.reconstruction,
-        )
-        return resp, i_dq, dq, filt, resp.dt_steps
-    if plan.step_speeds_m_s is not None:
-        resp, i_dq, dq, filt = varying_grid_response(
-            systems[0],
-            values,
-            first,
-            n_points,
-            g0,
-            g1,
-            step_m=plan.step_m,
-            step_speeds_m_s=plan.step_speeds_m_s[g0:g1],
-            substeps=plan.substeps,
-            reconstruction=plan.reconstruction,
-        )
+    grid = (values, first, n_points, g0, g1)  # every route takes these first
+    if plan.step_speeds_m_s is not None:  # every wheel at the reference point's speeds
+        kw = dict(step_m=plan.step_m, step_speeds_m_s=plan.step_speeds_m_s[g0:g1], substeps=plan.substeps)
+        kw["reconstruction"] = plan.reconstruction
+        if len(systems) > 1:
+            resp, i_dq, dq, filt = varying_wheels_response(systems, positions, *grid, **kw)
+        else:
+            resp, i_dq, dq, filt = varying_grid_response(systems[0], *grid, **kw)
         return resp, i_dq, dq, filt, resp.dt_steps
     kw = dict(step_m=plan.step_m, speed_m_s=plan.speed_m_s, substeps=plan.substeps, sos=plan.sos)
     kw["reconstruction"] = plan.reconstruction
     if len(systems) > 1:
-        return *wheels_grid_response(systems, positions, values, first, n_points, g0, g1, **kw), plan.dt_s
-    return *grid_response(systems[0], values, first, n_points, g0, g1, **kw), plan.dt_s
+        return *wheels_grid_response(systems, positions, *grid, **kw), plan.dt_s
+    return *grid_response(systems[0], *grid, **kw), plan.dt_s
 
 
 def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
