@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
@@ -103,16 +102,9 @@ def chunk_cores(n_points: int, chunk_points: int, start: int = 0) -> list[tuple[
     return [(s, min(s + chunk_points, steps)) for s in range(start, steps, chunk_points)]
 
 
-@lru_cache(maxsize=256)
-def _wheel_systems(vehicle):
-    """``vehicle.wheel_systems()`` built once per vehicle (it builds the model: ~1 ms a call, four
-    calls per chunk; a Vehicle is frozen, so equal vehicles share the result)."""
-    return vehicle.wheel_systems()
-
-
 def _extent(plan: RunPlan) -> tuple[int, int]:
     """Grid steps of the plan's vehicle behind (rear-most wheel) and ahead of its reference point."""
-    return wheel_extent(_wheel_systems(plan.vehicle)[0], plan.step_m)
+    return wheel_extent(plan.vehicle.wheel_systems()[0], plan.step_m)
 
 
 def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, plan: RunPlan):
@@ -122,7 +114,7 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
     the reference point's. Also the step [s]: one number, or that of every computation step
     where the speed varies along the section.
     """
-    positions, systems = _wheel_systems(plan.vehicle)
+    positions, systems = plan.vehicle.wheel_systems()
     grid = (values, first, n_points, g0, g1)  # every route takes these first
     if plan.step_speeds_m_s is not None:  # every wheel at the reference point's speeds
         kw = dict(step_m=plan.step_m, step_speeds_m_s=plan.step_speeds_m_s[g0:g1], substeps=plan.substeps)

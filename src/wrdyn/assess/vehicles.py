@@ -12,6 +12,7 @@ at its own position (:mod:`wrdyn.timedomain.hold_wheels`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -108,8 +109,12 @@ class Vehicle:
         return make_model(self.model, **self.parameters())
 
     def wheel_systems(self) -> tuple[np.ndarray, tuple[StateSpace, ...]]:
-        """``(wheel positions [m], one single-input StateSpace per wheel)``; one wheel: ``([0], (ss,))``."""
-        return wheel_systems(self.to_model())
+        """``(wheel positions [m], one single-input StateSpace per wheel)``; one wheel: ``([0], (ss,))``.
+
+        Built once per vehicle (it builds the model, ~1 ms, and every chunk asks for it); a
+        Vehicle is frozen, so equal vehicles share the result, which is read, never written.
+        """
+        return _wheel_systems(self)
 
     def state_space(self) -> StateSpace:
         """The model's state space; a model with several wheels: its first wheel's (the same ``A``
@@ -125,6 +130,11 @@ class Vehicle:
             raise ValueError(f"vehicle {self.name!r}: model {self.model} has no damping ratio")
         p = self.parameters()
         return float(ratio_from_damping(p[ratio["damping"]], p[ratio["mass"]], p[ratio["stiffness"]]))
+
+
+@lru_cache(maxsize=256)
+def _wheel_systems(vehicle: Vehicle) -> tuple[np.ndarray, tuple[StateSpace, ...]]:
+    return wheel_systems(vehicle.to_model())
 
 
 PAPER_VEHICLE = Vehicle("paper")
