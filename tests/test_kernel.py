@@ -229,20 +229,44 @@ def test_plans_of_a_chunk_task_share_the_spline_bit_for_bit():
             assert np.array_equal(a.top, b.top) and np.array_equal(a.bottom, b.bottom)
 
 
-def test_compiled_zoom_is_the_python_passes_bit_for_bit(monkeypatch):
-    """The peak search's zoom passes, compiled on the modal evaluator, give the Python loop's result."""
+@pytest.mark.parametrize("model", ["wheel_track", "primary_suspension", "wheel_rail_contact"])
+@pytest.mark.parametrize("profile", ["random", "periodic"])
+def test_compiled_search_is_the_python_passes_bit_for_bit(monkeypatch, model, profile):
+    """The peak search after its candidates (scan, choice of the best steps, zoom, final pick),
+    compiled on the modal evaluator, gives the Python loop's result on the same evaluator: random
+    and periodic profiles (many equal peaks), both signs, a range, and steps of varying length."""
     from wrdyn.timedomain.hold import HoldResponse
+    from wrdyn.timedomain.peaks import extreme
 
-    ss, plan = PAPER_VEHICLE.state_space(), run_plan(PAPER_VEHICLE, 120 / 3.6, 0.25)
-    coef = segment_polynomials(1e-3 * np.cumsum(RNG.normal(size=400)), 0.25, "cubic")
+    vehicle = Vehicle(model, model=model)
+    ss, plan = vehicle.state_space(), run_plan(vehicle, 120 / 3.6, 0.25)
+    x = 0.25 * np.arange(400)
+    v = 1e-3 * np.cumsum(RNG.normal(size=400)) if profile == "random" else 1e-3 * np.sin(2 * np.pi * x / 5.0)
+    coef = segment_polynomials(v, 0.25, "cubic")
     resp = simulate_hold(ss, plan.dt_s, PolyInput(coef, 0.25, plan.substeps, 120 / 3.6), continuous=True)
-    i = ss.output_index("dq")
-    compiled = [resp.extreme(i, sign, 10, resp.n_samples - 1) for sign in (1.0, -1.0)]
+    i = ss.output_index(ss.force_output)
+    n = resp.n_samples
+    dt_steps = plan.dt_s * (1.0 + 0.3 * RNG.uniform(size=n - 1))
+    cases = [(s, 10, n - 1, None) for s in (1.0, -1.0)] + [(1.0, 300, 700, None), (-1.0, 5, n - 1, dt_steps)]
+
+    def run():
+        return [extreme(resp, i, s, c0, c1, dt) for s, c0, c1, dt in cases]
+
+    compiled = run()
     local = HoldResponse._local
 
-    def without_zoom(self, k, output, points):
+    def without_search(self, k, output, points):
         f = local(self, k, output, points)
         return lambda tau: f(tau)
 
-    monkeypatch.setattr(HoldResponse, "_local", without_zoom)
-    assert [resp.extreme(i, sign, 10, resp.n_samples - 1) for sign in (1.0, -1.0)] == compiled
+    monkeypatch.setattr(HoldResponse, "_local", without_search)
+    assert run() == compiled
+
+
+def test_sum_squares_is_the_sequential_sum():
+    a = RNG.normal(size=1001)
+    ref = 0.0
+    for v in a.tolist():
+        ref += v * v
+    assert kernel.sum_squares(a) == ref
+    assert kernel.sum_squares(a[:0]) == 0.0

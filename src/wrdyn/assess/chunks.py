@@ -14,8 +14,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..timedomain.grid import grid_response, reach, shared_reconstruction, varying_grid_response
-from ..timedomain.hold_wheels import wheel_extent, wheels_grid_response
+from ..timedomain.grid import (
+    grid_response,
+    grid_statistics,
+    reach,
+    shared_reconstruction,
+    varying_grid_response,
+)
+from ..timedomain.hold_wheels import wheels_grid_response
 from ..timedomain.varying_wheels import varying_wheels_response
 from .plan import RunPlan
 from .stats import Partial, SectionStats, _tails, merge_partials, tail_sizes, total_samples
@@ -104,7 +110,7 @@ def chunk_cores(n_points: int, chunk_points: int, start: int = 0) -> list[tuple[
 
 def _extent(plan: RunPlan) -> tuple[int, int]:
     """Grid steps of the plan's vehicle behind (rear-most wheel) and ahead of its reference point."""
-    return wheel_extent(plan.vehicle.wheel_systems()[0], plan.step_m)
+    return plan.wheel_extent
 
 
 def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, plan: RunPlan):
@@ -131,6 +137,48 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
     return *grid_response(systems[0], *grid, **kw), plan.dt_s
 
 
+def _one_pass(values, first, n_points, g0, g1, plan: RunPlan, span, tails, x_first, h) -> Partial | None:
+    """The :func:`_partial` of the run over grid points ``g0..g1`` computed in one compiled pass
+    (:func:`wrdyn.timedomain.grid.grid_statistics`: the same numbers), or None where that pass
+    does not apply (several wheels, a varying speed, a reconstruction that is not C2, ...)."""
+    positions, systems = plan.vehicle.wheel_systems()
+    if plan.step_speeds_m_s is not None or len(systems) > 1:
+        return None
+    kw = dict(step_m=plan.step_m, speed_m_s=plan.speed_m_s, substeps=plan.substeps, sos=plan.sos)
+    st = grid_statistics(
+        systems[0],
+        values,
+        first,
+        n_points,
+        g0,
+        g1,
+        reconstruction=plan.reconstruction,
+        span=span,
+        tails=tails,
+        **kw,
+    )
+    if st is None:
+        return None
+    (vmax, kmax, tmax), (vmin, kmin, tmin), dt = st.maximum, st.minimum, plan.dt_s
+    return Partial(
+        samples=st.samples,
+        sum_sq=st.sum_sq,
+        max_value=vmax,
+        max_position=x_first + h * (kmax + tmax / dt),
+        min_value=vmin,
+        min_position=x_first + h * (kmin + tmin / dt),
+        top=st.top,
+        bottom=st.bottom,
+    )
+
+
+def _sum_squares(a: np.ndarray) -> float:
+    """``sum a^2`` in sample order (compiled: the one-pass route's order, one number for both)."""
+    from ..timedomain.kernel import sum_squares
+
+    return float(sum_squares(np.ascontiguousarray(a, dtype=float)))
+
+
 def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
     """The mergeable statistics of the samples ``c0:end`` (steps ``c0:c1``) of one response."""
     c0, c1, end = span
@@ -141,7 +189,7 @@ def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
     top, bottom = _tails(core_f, *tails)
     return Partial(
         samples=int(core_dq.size),
-        sum_sq=float(np.dot(core_dq, core_dq)),
+        sum_sq=_sum_squares(core_dq),
         max_value=vmax,
         max_position=x_first + h * (kmax + tmax / dt_max),
         min_value=vmin,
@@ -195,13 +243,19 @@ def assess_chunk(
     g0 = s0 - plan.warmup_points
     if g0 < _extent(plan)[0]:
         raise ValueError(f"core {core} starts inside the lead-in of {plan.warmup_points} grid steps")
-    resp, i_dq, dq, filt, dt = _response(values, first, grid_points or n_points, g0, s1, plan)
     h, x_first = plan.step_m / m, x0_m + g0 * plan.step_m
 
     def span(a: int, b: int) -> tuple[int, int, int]:  # grid steps [a, b) -> sample indices
         return (a - g0) * m, (b - g0) * m, (b - g0) * m + (1 if b == n_points - 1 else 0)
 
     tails = tail_sizes(total_samples(n_points - lead, m))
+    if window_points <= 0:  # the chunk's statistics only: in one pass where that applies
+        part = _one_pass(
+            values, first, grid_points or n_points, g0, s1, plan, span(s0, s1), tails, x_first, h
+        )
+        if part is not None:
+            return part
+    resp, i_dq, dq, filt, dt = _response(values, first, grid_points or n_points, g0, s1, plan)
     part = _partial(resp, i_dq, dq, filt, span(s0, s1), tails, x_first, h, dt)
     if window_points > 0:
         wins = []

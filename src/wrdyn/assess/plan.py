@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -39,7 +39,7 @@ from ..timedomain.grid import (
     lowpass,
     transient_steps,
 )
-from ..timedomain.hold_wheels import wheel_inputs
+from ..timedomain.hold_wheels import wheel_extent, wheel_inputs
 from ..validation import positive
 from .vehicles import Vehicle
 
@@ -103,6 +103,13 @@ class RunPlan:
     def warmup_m(self) -> float:
         """Warm-up length [m]."""
         return self.warmup_points * self.step_m
+
+    @cached_property
+    def wheel_extent(self) -> tuple[int, int]:
+        """``(rear, front)``: grid steps the vehicle's rear-most wheel lies behind its reference
+        point and the front-most ahead (:func:`wrdyn.timedomain.hold_wheels.wheel_extent`; ``(0,
+        0)`` for one wheel). Computed once: every chunk asks for it."""
+        return wheel_extent(self.vehicle.wheel_systems()[0], self.step_m)
 
 
 @lru_cache(maxsize=256)

@@ -39,6 +39,7 @@ __all__ = [
     "SPEED_RESOLUTION_KMH",
     "TRANSIENT_TOL",
     "grid_response",
+    "grid_statistics",
     "grid_steps",
     "lowpass",
     "lowpass_force",
@@ -211,6 +212,40 @@ def grid_response(
     resp = simulate_hold(ss, dt, d, outputs=outputs, continuous=reconstruction == "cubic")
     dq = resp.y[i_dq]
     return resp, i_dq, dq, None if sos is None else lowpass_force(sos, dq)
+
+
+def grid_statistics(
+    ss: StateSpace,
+    values: np.ndarray,
+    first: int,
+    n_points: int,
+    g0: int,
+    g1: int,
+    *,
+    step_m: float,
+    speed_m_s: float,
+    substeps: int,
+    reconstruction: str,
+    sos: np.ndarray,
+    span: tuple[int, int, int],
+    tails: tuple[int, int],
+):
+    """The force statistics of :func:`grid_response`'s run over the samples ``span`` in one
+    compiled pass (:mod:`wrdyn.timedomain.onepass`: the same numbers, no arrays per sample), or
+    None where that pass does not apply (a reconstruction that is not C2, no safe modal form).
+
+    ``span`` is ``(c0, c1, end)`` [samples]: extremes on the steps ``c0 .. c1 - 1``, the sum of
+    squares and the ``tails`` (largest, smallest filtered forces kept) over ``c0 .. end - 1``.
+    Returns a :class:`wrdyn.timedomain.onepass.PassStatistics` or None.
+    """
+    from .onepass import one_pass_statistics
+
+    if reconstruction != "cubic" or np.shape(sos) != (2, 6):
+        return None
+    coef = chunk_polynomials(values, first, n_points, g0, g1, step_m, reconstruction)
+    sos = np.ascontiguousarray(sos, dtype=float)
+    zi = _steady_state(sos.tobytes(), sos.shape[0])
+    return one_pass_statistics(ss, PolyInput(coef, step_m, substeps, speed_m_s), sos, zi, span, tails)
 
 
 def lowpass_force(sos: np.ndarray, force: np.ndarray) -> np.ndarray:

@@ -28,13 +28,22 @@ from functools import cached_property, lru_cache
 import numpy as np
 import scipy.linalg
 
-from .peaks import _EXACT, _SCAN, _ZOOM_POINTS, _ZOOMS, MAX_CANDIDATES, _by_output_at, _margin, extreme  # noqa: F401  (re-exported: moved)
+from .peaks import (  # noqa: F401  (re-exported: moved)
+    _EXACT,
+    _SCAN,
+    _ZOOM_POINTS,
+    _ZOOMS,
+    MAX_CANDIDATES,
+    ZOOM_OFFSETS,
+    _by_output_at,
+    _margin,
+    extreme,
+)
+from .recursion import ORDER, ModalRecursion, kept_modes, modal_recursion  # noqa: F401  (re-exported)
 from .statespace import StateSpace
 from .steps import COND_MAX, modes
 
 __all__ = ["MAX_CANDIDATES", "HoldResponse", "hold_blocks", "simulate_hold"]
-
-ORDER = 4  # eta, eta', eta'', eta'''
 
 
 def _generator(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -121,17 +130,6 @@ class _ArrayInput:
         return np.ascontiguousarray(self.d[:, :-1].T), w[:, :, None].copy(), self.d[:, -1].copy(), w
 
 
-def _kept(lam: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
-    """``(indices, is a pair)`` of the modes kept (the real ones and the upper half of each
-    conjugate pair), or None where a complex mode has no partner."""
-    tol = 1e-12 * max(1.0, float(np.max(np.abs(lam))))
-    upper, real = lam.imag > tol, np.abs(lam.imag) <= tol
-    if 2 * upper.sum() + real.sum() != lam.size:
-        return None
-    keep = np.flatnonzero(real | upper)
-    return keep, upper[keep]
-
-
 class _Modes:
     """The sampled states, kept modally: ``x_k = sum_i w_i Re(W[:, i] q_ik)`` (``w_i`` 1 or 2).
 
@@ -144,7 +142,7 @@ class _Modes:
         """``rows`` (O, n + 4): each output's row of ``C`` and its direct weights of the four input
         derivatives; the outputs at the samples are ``self.y`` (O, N), in the same pass."""
         self.q = self.x = None
-        kept = None if eig is None else _kept(eig[0])
+        kept = None if eig is None else kept_modes(eig[0])
         if kept is None:
             self.x = _scan(Phi, G @ inp.full(), x0)
             n = Phi.shape[0]
@@ -154,19 +152,9 @@ class _Modes:
             return
         from .kernel import hold_pass  # numba: only on the routes that run it
 
-        lam, W, Winv = eig
-        keep, upper = kept
-        self.W = W[:, keep] * np.where(upper, 2.0, 1.0)[None, :]
-        gm = (Winv @ G)[keep]  # modal input weights of the four derivatives
-        q0 = (Winv @ x0)[keep]
-        lam_k = np.where(upper, lam[keep], lam[keep].real + 0j)
-        q0 = np.where(upper, q0, q0.real + 0j)
-        n = Phi.shape[0]
-        weights = np.empty((2 * keep.size + rows.shape[0], ORDER))
-        weights[0 : 2 * keep.size : 2] = gm.real  # rows 2i, 2i+1: mode i's input, real and imaginary
-        weights[1 : 2 * keep.size : 2] = np.where(upper[:, None], gm.imag, 0.0)
-        weights[2 * keep.size :] = rows[:, n:]
-        self.q, self.y = hold_pass(*inp.kernel_form(weights), lam_k, q0, rows[:, :n] @ self.W)
+        rec = modal_recursion(G, eig, kept, x0, rows)
+        self.W = rec.W
+        self.q, self.y = hold_pass(*inp.kernel_form(rec.weights), rec.lam, rec.q0, rec.cw)
 
     def states(self, k: np.ndarray) -> np.ndarray:
         """States at the samples ``k``, shape (m, n)."""
@@ -276,7 +264,8 @@ class HoldResponse:
         k = np.asarray(k, dtype=int).reshape(-1)
         if modal is None:
             return _by_output_at(self, k, output, points)
-        from .kernel import local_output, zoom  # numba: only on the routes that run it
+        from .kernel import local_output  # numba: only on the routes that run it
+        from .kernel_pass import search
 
         lam, W, Winv, beta = modal
         d = np.ascontiguousarray(self.inputs.at(k), dtype=float)  # (4, S)
@@ -290,16 +279,18 @@ class HoldResponse:
             tau = np.ascontiguousarray(np.broadcast_to(tau, (k.size, tau.shape[-1])))
             return local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared)
 
-        def zoom_passes(t_near, v_near, half, top, sign, offsets, passes):
-            """The peak search's zoom passes on this evaluator, compiled (:func:`kernel.zoom`)."""
-            half, top = (
-                np.ascontiguousarray(np.broadcast_to(np.asarray(a, dtype=float).reshape(-1), (k.size,)))
-                for a in (half, top)
-            )
-            args = (t_near, v_near, half, top, float(sign), offsets, int(passes))
-            return zoom(lam, W, Winv, beta, c, direct, xk, d, *args)
+        def search_passes(taus, sign, top, shared):
+            """The peak search after its candidates on these steps, compiled
+            (:func:`wrdyn.timedomain.kernel_pass.search`): ``taus`` (len(k), T) the scan's offsets
+            (``shared``: all ``taus[0]``), ``top`` the steps' lengths [s]. Returns ``(value, step,
+            offset [s])``."""
+            taus = np.ascontiguousarray(np.broadcast_to(np.asarray(taus, dtype=float), (k.size, points)))
+            top = np.ascontiguousarray(np.broadcast_to(np.asarray(top, dtype=float).reshape(-1), (k.size,)))
+            args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT)
+            v, step, t = search(lam, W, Winv, beta, c, direct, xk, d, k.astype(np.int64), *args)
+            return float(v), int(step), float(t)
 
-        modal_output.zoom = zoom_passes
+        modal_output.search = search_passes
         return modal_output
 
     def extreme(self, output: int, sign: float, c0: int, c1: int) -> tuple[float, int, float]:

@@ -11,7 +11,8 @@ Every function here is the one implementation of its step on the hot path:
 * :func:`candidates` -- the sampled local maxima within a margin of the best (the peak search);
 * :func:`local_output` -- the exact output between samples (the peak search's evaluator), and
   :func:`zoom`, the peak search's refinement passes on it;
-* :func:`tails` -- the largest and smallest values for the exact percentiles.
+* :func:`tails` -- the largest and smallest values for the exact percentiles, and
+  :func:`sum_squares`, the sum of squares in sample order.
 
 Compiled with ``@njit(cache=True)``: no ``fastmath`` (IEEE rounding, the same numbers on every
 run), no ``parallel`` (one thread per task, as every assess task runs). The first call in a fresh
@@ -27,7 +28,16 @@ import math
 import numpy as np
 from numba import njit
 
-__all__ = ["candidates", "cubic_coefficients", "hold_pass", "local_output", "sos_filter", "tails", "zoom"]
+__all__ = [
+    "candidates",
+    "cubic_coefficients",
+    "hold_pass",
+    "local_output",
+    "sos_filter",
+    "sum_squares",
+    "tails",
+    "zoom",
+]
 
 _SERIES = np.array([1.0 / math.factorial(i + 4) for i in range(18)])  # phi_4's Taylor coefficients
 _FACT = np.array([1.0, 1.0, 2.0, 6.0])  # (j - 1)! for phi_j, j = 1..4
@@ -319,6 +329,16 @@ def zoom(
                 t_near[s], v_near[s] = grid[s, jj], sign * vals[s, jj]
             half[s] = half[s] / 8.0
     return t_near, v_near
+
+
+@njit(cache=True)
+def sum_squares(a):  # pragma: no cover - compiled
+    """``sum a_i^2`` added one by one in order (the order of
+    :func:`wrdyn.timedomain.kernel_pass.statistics_pass`, so both routes give one number)."""
+    s = 0.0
+    for i in range(a.size):
+        s += a[i] * a[i]
+    return s
 
 
 @njit(cache=True)

@@ -16,7 +16,7 @@ import numpy as np
 
 from .statespace import StateSpace
 
-__all__ = ["MAX_CANDIDATES", "extreme"]
+__all__ = ["MAX_CANDIDATES", "extreme", "largest_candidates", "search_candidates"]
 
 #: Candidate peaks scanned at most: a periodic or flat track has thousands of (nearly) equal
 #: sampled peaks, and scanning all of them cost 13-15 s and 2 GB on a flat 10 km section.
@@ -25,6 +25,8 @@ _SCAN = 65  # points per step in the scan of a candidate peak (both ends include
 _EXACT = 4  # candidates refined (a periodic track has many equal peaks)
 _ZOOM_POINTS = 33  # points per refinement pass
 _ZOOMS = 9  # passes: the window shrinks from dt/64 by 8 each pass, to 4e-10 dt
+ZOOM_OFFSETS = np.linspace(-1.0, 1.0, _ZOOM_POINTS)  # a zoom pass's points, in half-windows
+ZOOM_OFFSETS.flags.writeable = False
 
 
 def _candidates(resp, output: int, sign: float, c0: int, c1: int, margin_dt: float) -> np.ndarray:
@@ -36,6 +38,12 @@ def _candidates(resp, output: int, sign: float, c0: int, c1: int, margin_dt: flo
     hi = min(max(c0, c1 - 1) + 1, y.size - 1)
     margin = _margin(resp.model, margin_dt)
     k, f = candidates(y, y_left, y_left is not y, float(sign), c0, hi, margin)  # (C2: one array)
+    return largest_candidates(k, f)
+
+
+def largest_candidates(k: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """The :data:`MAX_CANDIDATES` largest of the candidate samples ``k`` (values ``f``; the first
+    of equal ones), in sample order."""
     if k.size > MAX_CANDIDATES:
         k = np.sort(k[np.argsort(-f, kind="stable")[:MAX_CANDIDATES]])
     return k
@@ -72,15 +80,28 @@ def extreme(
     else:
         dt = float(np.max(dt_steps[lo_seg : hi_seg + 1]))
     k = _candidates(resp, output, sign, c0, c1, dt)
+    return search_candidates(resp, output, sign, c0, c1, k, dt_steps)
+
+
+def search_candidates(
+    resp, output: int, sign: float, c0: int, c1: int, k: np.ndarray, dt_steps: np.ndarray | None = None
+) -> tuple[float, int, float]:
+    """:func:`extreme` after its candidates: the largest ``sign * output`` of the continuous
+    response on the steps around the candidate samples ``k`` (:func:`largest_candidates`), within
+    the steps ``c0 .. c1 - 1``; ``resp`` needs only ``_local`` (and ``dt``). Returns ``(value,
+    step, offset [s])``."""
+    lo_seg, hi_seg = c0, max(c0, c1 - 1)
     segs = np.unique(np.clip(np.concatenate((k - 1, k)), lo_seg, hi_seg))
     if dt_steps is None:
-        dts = dt
-        taus = np.broadcast_to(np.linspace(0.0, dt, _SCAN), (segs.size, _SCAN))
-        scan = sign * resp._local(segs, output, _SCAN)(taus[0])
+        dts = resp.dt
+        taus = np.broadcast_to(_scan_offsets(dts), (segs.size, _SCAN))
     else:  # each step's offsets scaled by its own dt
         dts = dt_steps[segs]
         taus = np.linspace(0.0, dts, _SCAN, axis=-1)
-        scan = sign * resp._local(segs, output, _SCAN)(taus)
+    at_segs = resp._local(segs, output, _SCAN)
+    if hasattr(at_segs, "search"):  # a compiled evaluator runs the whole search (the same steps)
+        return at_segs.search(taus, sign, dts, dt_steps is None)
+    scan = sign * at_segs(taus[0] if dt_steps is None else taus)
     j = np.argmax(scan, axis=1)
     peak = scan[np.arange(segs.size), j]
     i0 = int(np.argmax(peak))
@@ -91,12 +112,9 @@ def extreme(
     v_near = peak[near]
     top = dts if dt_steps is None else dts[near][:, None]
     half = top / (_SCAN - 1)
-    offsets = np.linspace(-1.0, 1.0, _ZOOM_POINTS)
     at_near = resp._local(s_near, output, _ZOOM_POINTS)
-    if hasattr(at_near, "zoom"):  # a compiled evaluator runs the same passes itself
-        t_near, v_near = at_near.zoom(t_near, v_near, half, top, sign, offsets, _ZOOMS)
-    for _ in range(0 if hasattr(at_near, "zoom") else _ZOOMS):  # the best of 33 points, a window 8x narrower
-        grid = np.clip(t_near[:, None] + half * offsets[None, :], 0.0, top)
+    for _ in range(_ZOOMS):  # the best of 33 points, a window 8x narrower
+        grid = np.clip(t_near[:, None] + half * ZOOM_OFFSETS[None, :], 0.0, top)
         vals = sign * at_near(grid)
         jj = np.argmax(vals, axis=1)
         better = vals[np.arange(near.size), jj] > v_near
@@ -120,6 +138,14 @@ def _by_output_at(resp, k: np.ndarray, output: int, points: int):
         return resp.output_at(np.repeat(k, tau.shape[1]), tau.ravel(), output).reshape(tau.shape)
 
     return by_sample
+
+
+@lru_cache(maxsize=256)
+def _scan_offsets(dt: float) -> np.ndarray:
+    """The scan's offsets ``0 .. dt`` [s] (:data:`_SCAN` points), one array per step length."""
+    out = np.linspace(0.0, dt, _SCAN)
+    out.flags.writeable = False
+    return out
 
 
 def _margin(model: StateSpace, dt: float) -> float:
