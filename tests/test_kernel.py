@@ -270,3 +270,24 @@ def test_sum_squares_is_the_sequential_sum():
         ref += v * v
     assert kernel.sum_squares(a) == ref
     assert kernel.sum_squares(a[:0]) == 0.0
+
+
+def test_derivatives_at_are_the_numpy_expressions():
+    """PolyInput.at (compiled) is the numpy expression it replaced, bit for bit, beyond the last
+    step too (the last sample)."""
+    coef = segment_polynomials(1e-3 * np.cumsum(RNG.normal(size=60)), 0.25, "cubic")
+    inp = PolyInput(coef, 0.25, 3, 120 / 3.6)
+    k = np.concatenate(([0, inp.n - 1], RNG.integers(0, inp.n, size=50)))
+    i = np.minimum(k // 3, coef.shape[0] - 1)
+    u = (k - i * 3) * (0.25 / 3)
+    c0, c1, c2, c3 = coef[i].T
+    V = 120 / 3.6
+    ref = np.stack(
+        [
+            c0 + u * (c1 + u * (c2 + u * c3)),
+            V * (c1 + u * (2.0 * c2 + 3.0 * u * c3)),
+            V * V * (2.0 * c2 + 6.0 * u * c3),
+            V * V * V * 6.0 * c3,
+        ]
+    )
+    assert np.array_equal(inp.at(k), ref)

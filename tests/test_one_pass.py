@@ -123,3 +123,15 @@ def test_one_pass_applies_where_stated():
     )
     assert grid_statistics(ss, v, 0, v.size, 0, v.size - 1, reconstruction="cubic", **kw) is not None
     assert grid_statistics(ss, v, 0, v.size, 0, v.size - 1, reconstruction="linear", **kw) is None
+
+
+def test_a_value_that_is_not_finite_is_refused():
+    vehicle = Vehicle("wheel_track", model="wheel_track")
+    ss, plan = vehicle.state_space(), run_plan(vehicle, 100 / 3.6, 0.25)
+    v = _profile("random", 200)
+    v[120] = np.nan
+    kw = dict(
+        step_m=0.25, speed_m_s=100 / 3.6, substeps=plan.substeps, sos=plan.sos, span=(0, 50, 50), tails=(2, 2)
+    )
+    with pytest.raises(ValueError, match="must be finite"):
+        grid_statistics(ss, v, 0, v.size, 0, v.size - 1, reconstruction="cubic", **kw)

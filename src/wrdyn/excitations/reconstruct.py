@@ -66,8 +66,8 @@ def segment_polynomials(values: np.ndarray, step: float, kind: str) -> np.ndarra
         ``c_j`` in m / m^j: ``eta(u) = sum_j c_j u^j`` for ``0 <= u <= step``.
     """
     v = np.asarray(values, dtype=float)
-    coef = np.zeros((v.size - 1, 4))
     if check_reconstruction(kind) == "linear" or v.size < 4:
+        coef = np.zeros((v.size - 1, 4))
         coef[:, 0] = v[:-1]
         coef[:, 1] = np.diff(v) / step
         return coef
@@ -181,20 +181,12 @@ class PolyInput:
         return self.coef, kern, self.coef[-1].copy(), last
 
     def at(self, k: np.ndarray) -> np.ndarray:
-        """The derivatives at the samples ``k``, shape (4, len(k))."""
-        k = np.asarray(k, dtype=int)
-        i = np.minimum(k // self.m, self.coef.shape[0] - 1)
-        u = (k - i * self.m) * (self.step / self.m)
-        c0, c1, c2, c3 = self.coef[i].T
-        V = self.V
-        return np.stack(
-            [
-                c0 + u * (c1 + u * (c2 + u * c3)),
-                V * (c1 + u * (2.0 * c2 + 3.0 * u * c3)),
-                V * V * (2.0 * c2 + 6.0 * u * c3),
-                V * V * V * 6.0 * c3,
-            ]
-        )
+        """The derivatives at the samples ``k``, shape (4, len(k)) (one compiled loop:
+        :func:`wrdyn.timedomain.kernel.derivatives_at`, the operations of :func:`hold_samples`)."""
+        from ..timedomain.kernel import derivatives_at  # numba: where an exact response is evaluated
+
+        k = np.ascontiguousarray(k, dtype=np.int64).reshape(-1)
+        return derivatives_at(self.coef, k, self.m, self.step, self.V)
 
     def jumps(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(samples, jump of eta', jump of eta'')`` at the inner grid points (left minus right limit)."""

@@ -9,6 +9,7 @@ drives it exactly (:mod:`wrdyn.timedomain`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -102,9 +103,10 @@ class StateSpace:
         """Number of outputs ``p``."""
         return self.C.shape[0]
 
-    @property
+    @cached_property
     def has_curvature_term(self) -> bool:
-        """Whether an output has an ``eta''`` feed-through (``F != 0``)."""
+        """Whether an output has an ``eta''`` feed-through (``F != 0``); computed once (every
+        chunk of a run asks for it)."""
         return bool(np.any(self.F != 0.0))
 
     def to_state_space(self) -> StateSpace:

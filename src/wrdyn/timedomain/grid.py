@@ -136,15 +136,16 @@ def chunk_polynomials(
     return _slice_polynomials(values, float(step_m), reconstruction)[g0 - first : g1 - first]
 
 
-_SHARED = threading.local()  # .slice inside shared_reconstruction(): (values, step, kind, polynomials)
+_SHARED = threading.local()  # .slice inside shared_reconstruction(): (copy, array, step, kind, polynomials)
 
 
 @contextmanager
 def shared_reconstruction():
     """Within this block, :func:`chunk_polynomials` reconstructs a slice once and shares it with
     every later call on the same values (a chunk task: several vehicles and speeds on one slice;
-    values compared by value, one pass, ~1 % of the spline). Per thread (a Dask worker may run
-    tasks in several threads); not reentrant."""
+    values compared by value, one pass, ~1 % of the spline, or found at once where they are the
+    same array object, which must not be written in place within the block). Per thread (a Dask
+    worker may run tasks in several threads); not reentrant."""
     _SHARED.slice = None
     try:
         yield
@@ -157,11 +158,12 @@ def _slice_polynomials(values: np.ndarray, step_m: float, reconstruction: str) -
     if not hasattr(_SHARED, "slice"):
         return segment_polynomials(values, step_m, reconstruction)
     if _SHARED.slice is not None:
-        v, h, kind, coef = _SHARED.slice
-        if h == step_m and kind == reconstruction and v.shape == values.shape and np.array_equal(v, values):
-            return coef
+        v, given, h, kind, coef = _SHARED.slice
+        if h == step_m and kind == reconstruction and v.shape == values.shape:
+            if values is given or np.array_equal(v, values):  # the task's own array: no pass
+                return coef
     coef = segment_polynomials(values, step_m, reconstruction)
-    _SHARED.slice = (np.array(values, dtype=float), step_m, reconstruction, coef)
+    _SHARED.slice = (np.array(values, dtype=float), values, step_m, reconstruction, coef)
     return coef
 
 

@@ -31,6 +31,7 @@ from numba import njit
 __all__ = [
     "candidates",
     "cubic_coefficients",
+    "derivatives_at",
     "hold_pass",
     "local_output",
     "sos_filter",
@@ -62,9 +63,16 @@ def cubic_coefficients(v, h):  # pragma: no cover - compiled
             d[j] = 4.0
         b[0] -= M[1]
         b[k - 1] -= M[n - 2]
-        for j in range(k - 1):  # dgtsv's elimination (no pivoting: diagonally dominant)
-            fact = 1.0 / d[j]
-            d[j + 1] = d[j + 1] - fact * 1.0
+        fact = 0.0
+        fixed = False  # the diagonal reaches its fixed point (2 + sqrt 3) within ~20 rows: from
+        for j in range(k - 1):  # there on the same division gives the same values, skipped
+            if not fixed:  # dgtsv's elimination (no pivoting: diagonally dominant)
+                fact = 1.0 / d[j]
+                nxt = d[j + 1] - fact * 1.0
+                fixed = nxt == d[j]
+                d[j + 1] = nxt
+            else:
+                d[j + 1] = d[j]
             b[j + 1] = b[j + 1] - fact * b[j]
         b[k - 1] = b[k - 1] / d[k - 1]
         if k > 1:
@@ -84,6 +92,27 @@ def cubic_coefficients(v, h):  # pragma: no cover - compiled
         coef[i, 2] = M[i] / 2.0
         coef[i, 3] = (M[i + 1] - M[i]) / (6.0 * h)
     return coef
+
+
+@njit(cache=True)
+def derivatives_at(coef, k, m, step, V):  # pragma: no cover - compiled
+    """The input and its first three time derivatives at the samples ``k`` of the piecewise cubic
+    ``coef`` (S, 4) on grid steps of ``step`` [m], ``m`` samples each, at ``V`` [m/s]: shape
+    (4, len(k)), the operations of :func:`wrdyn.excitations.reconstruct.hold_samples` (the last
+    step's polynomial beyond its end)."""
+    out = np.empty((4, k.size))
+    h = step / m
+    V2 = V * V
+    V3 = V2 * V
+    for n in range(k.size):
+        i = min(k[n] // m, coef.shape[0] - 1)
+        u = (k[n] - i * m) * h
+        c0, c1, c2, c3 = coef[i, 0], coef[i, 1], coef[i, 2], coef[i, 3]
+        out[0, n] = c0 + u * (c1 + u * (c2 + u * c3))
+        out[1, n] = V * (c1 + u * (2.0 * c2 + 3.0 * u * c3))
+        out[2, n] = V2 * (2.0 * c2 + 6.0 * u * c3)
+        out[3, n] = V3 * 6.0 * c3
+    return out
 
 
 @njit(cache=True)

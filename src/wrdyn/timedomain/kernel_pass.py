@@ -54,10 +54,10 @@ def _enter(heap, k, n, v):  # pragma: no cover - compiled
 def _range(a, i, n):  # pragma: no cover - compiled
     """``(max, min)`` of ``a[i : i + n]``."""
     hi = lo = a[i]
-    for t in range(i + 1, i + n):
+    for t in range(i + 1, i + n):  # selects, not branches (random data mispredicts them)
         v = a[t]
-        hi = max(hi, v)
-        lo = min(lo, v)
+        hi = v if v > hi else hi
+        lo = v if v < lo else lo
     return hi, lo
 
 
@@ -196,18 +196,43 @@ def statistics_pass(
         for g in range(0, nb, 8):  # the statistics of the block, 8 samples at a time
             k = k0 + g
             whole = g + 8 <= nb and t0 <= k and k + 8 <= t1 and lo <= k - 1 and k + 7 <= hi
-            if whole:  # every sample counts: a group that no test could take is passed over
+            if whole:  # every sample counts: only the tests a group's range could pass are run
                 ymax, ymin = _range(yb, g + 1, 9)
                 fmax, fmin = _range(fb, g, 8)
                 sum_sq = _add_squares(sum_sq, yb, g + 2, 8)
-                if fmax <= thr_top and -fmin <= thr_low and ymax < floor_p and -ymin < floor_m:
-                    continue
-            for t in range(g, min(g + 8, nb)):
+                if fmax > thr_top or -fmin > thr_low:
+                    for t in range(g, g + 8):
+                        f = fb[t]
+                        if f > thr_top:
+                            thr_top, n_top = _enter(top, kt_, n_top, f)
+                        if -f > thr_low:
+                            thr_low, n_low = _enter(low, kb_, n_low, -f)
+                if ymax >= floor_p:  # the maximum's best and candidates (in sample order)
+                    for t in range(g, g + 8):
+                        y, y1, y2 = yb[t + 2], yb[t + 1], yb[t]
+                        if y > best_p:
+                            best_p, arg_p = y, k0 + t
+                            if prefilter:
+                                floor_p = best_p - margin * abs(best_p)
+                        if y1 >= floor_p and y1 >= y2 and y1 >= y:  # (k - 1 > 0 in a whole group)
+                            cand_p[np_], val_p[np_] = k0 + t - 1, y1
+                            np_ += 1
+                if -ymin >= floor_m:  # the minimum's
+                    for t in range(g, g + 8):
+                        y, y1, y2 = -yb[t + 2], -yb[t + 1], -yb[t]
+                        if y > best_m:
+                            best_m, arg_m = y, k0 + t
+                            if prefilter:
+                                floor_m = best_m - margin * abs(best_m)
+                        if y1 >= floor_m and y1 >= y2 and y1 >= y:
+                            cand_m[nm], val_m[nm] = k0 + t - 1, y1
+                            nm += 1
+                continue
+            for t in range(g, min(g + 8, nb)):  # a group at a range's edge: sample by sample
                 k = k0 + t
                 y, f = yb[t + 2], fb[t]
                 if t0 <= k < t1:
-                    if not whole:
-                        sum_sq += y * y
+                    sum_sq += y * y
                     if f > thr_top:  # the heap's least in a register: the rare path where one enters
                         thr_top, n_top = _enter(top, kt_, n_top, f)
                     if -f > thr_low:

@@ -15,6 +15,7 @@ None where ``Phi`` has no safe modal form (the caller then runs the stored-array
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -106,8 +107,6 @@ def one_pass_statistics(
     """
     from .kernel_pass import statistics_pass  # numba: only on the routes that run it
 
-    if not np.all(np.isfinite(inputs.coef)):
-        raise ValueError("the input polynomials must be finite")
     sos = np.ascontiguousarray(sos, dtype=float)
     if sos.shape != (2, 6):
         raise ValueError(f"the one-pass low-pass has two second-order sections, got {sos.shape[0]}")
@@ -132,6 +131,8 @@ def one_pass_statistics(
     qs, sum_sq, kp, vp, km, vm, top, bottom = statistics_pass(
         *form, rec.lam, q0, rec.cw, sos, zi, lo, hi, c0, end, margin, int(tails[0]), int(tails[1])
     )
+    if not math.isfinite(sum_sq):  # a value that is not finite reaches every later force
+        raise ValueError("the input polynomials must be finite")
     resp = HoldResponse(model, dt, inputs, {}, {}, _StepStarts(qs, form, rec.lam, inputs.m, rec.W))
     maximum = search_candidates(resp, i, 1.0, c0, c1, largest_candidates(kp, vp))
     minimum = search_candidates(resp, i, -1.0, c0, c1, largest_candidates(km, vm))
