@@ -286,7 +286,8 @@ class HoldResponse:
             offset [s])``."""
             taus = np.ascontiguousarray(np.broadcast_to(np.asarray(taus, dtype=float), (k.size, points)))
             top = np.ascontiguousarray(np.broadcast_to(np.asarray(top, dtype=float).reshape(-1), (k.size,)))
-            args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT)
+            ez0, fac0 = _scan_factors(_key(lam), _key(beta), taus[0].tobytes()) if shared else _NO_FACTORS
+            args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT, ez0, fac0)
             v, step, t = search(lam, W, Winv, beta, c, direct, xk, d, k.astype(np.int64), *args)
             return float(v), int(step), float(t)
 
@@ -297,6 +298,24 @@ class HoldResponse:
         """Largest ``sign * output`` of the continuous response on the steps ``c0 .. c1 - 1``
         (:func:`wrdyn.timedomain.peaks.extreme`). Returns ``(value, step, offset [s])``."""
         return extreme(self, output, sign, c0, c1)
+
+
+_NO_FACTORS = (np.empty((0, 1), dtype=complex), np.empty((0, 1, 4), dtype=complex))
+
+
+def _key(a: np.ndarray) -> tuple[bytes, str]:
+    return a.tobytes(), a.dtype.str
+
+
+@lru_cache(maxsize=256)
+def _scan_factors(lam: tuple, beta: tuple, taus: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """The factors of the peak search's scan offsets (the same for every search of a run):
+    :func:`wrdyn.timedomain.kernel.shared_factors`, cached (``lam``, ``beta`` as bytes with their
+    dtypes: the compiled evaluator's own)."""
+    from .kernel import shared_factors
+
+    lam_a, beta_a = (np.frombuffer(b, dtype=np.dtype(t)) for b, t in (lam, beta))
+    return shared_factors(lam_a, beta_a, np.frombuffer(taus))
 
 
 @lru_cache(maxsize=64)

@@ -32,8 +32,10 @@ __all__ = [
     "candidates",
     "cubic_coefficients",
     "derivatives_at",
+    "evaluate",
     "hold_pass",
     "local_output",
+    "shared_factors",
     "sos_filter",
     "sum_squares",
     "tails",
@@ -285,22 +287,97 @@ def _factors(lam, beta, ta, ez, fac):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _series4(z0, z1, z2, z3, series):  # pragma: no cover - compiled
+    """phi_4's series (:func:`_phis`) at four points in lockstep: the same operations per point,
+    four independent chains at once (one alone is bound by its multiply-add latency)."""
+    c = series[series.size - 1] + 0j
+    a0 = a1 = a2 = a3 = c
+    for i in range(series.size - 2, -1, -1):
+        si = series[i]
+        a0 = a0 * z0 + si
+        a1 = a1 * z1 + si
+        a2 = a2 * z2 + si
+        a3 = a3 * z3 + si
+    return a0, a1, a2, a3
+
+
+@njit(cache=True)
+def _put(lam_i, beta_i, ta, p1, p2, p3, p4, ez, fac, t, i):  # pragma: no cover - compiled
+    """Point ``t``'s factors of mode ``i`` from its phis, as :func:`_factors` computes them."""
+    ez[t, i] = np.exp(lam_i * ta)
+    p = (p1, p2, p3, p4)
+    for j in range(4):
+        fac[t, i, j] = math.pow(ta, j + 1.0) * p[j] * beta_i
+
+
+@njit(cache=True)
+def _factors_row(lam, beta, taus, ez, fac):  # pragma: no cover - compiled
+    """:func:`_factors` of every offset ``taus`` (T,) into ``ez`` (T, K), ``fac`` (T, K, 4): the
+    same numbers, the series of four small ``lam ta`` evaluated in lockstep (:func:`_series4`)."""
+    T = taus.size
+    T4 = T - T % 4
+    for i in range(lam.size):
+        t = 0
+        while t < T4:
+            z0, z1, z2, z3 = (
+                lam[i] * taus[t],
+                lam[i] * taus[t + 1],
+                lam[i] * taus[t + 2],
+                lam[i] * taus[t + 3],
+            )
+            if abs(z0) < 1.0 and abs(z1) < 1.0 and abs(z2) < 1.0 and abs(z3) < 1.0:
+                q = _series4(z0, z1, z2, z3, _SERIES)
+                zs = (z0, z1, z2, z3)
+                for u in range(4):
+                    z, p4 = zs[u], q[u]
+                    p3 = 1.0 / 6.0 + z * p4  # as _phis from its series on
+                    p2 = 0.5 + z * p3
+                    _put(lam[i], beta[i], taus[t + u], 1.0 + z * p2, p2, p3, p4, ez, fac, t + u, i)
+            else:
+                for u in range(4):
+                    p = _phis(lam[i] * taus[t + u], _SERIES)
+                    _put(lam[i], beta[i], taus[t + u], p[0], p[1], p[2], p[3], ez, fac, t + u, i)
+            t += 4
+    for t in range(T4, T):  # the last few one by one
+        _factors(lam, beta, taus[t], ez[t], fac[t])
+
+
+@njit(cache=True)
+def shared_factors(lam, beta, taus):  # pragma: no cover - compiled
+    """``(ez (T, K), fac (T, K, 4))``: the exponential factors of the offsets ``taus`` (T,) [s]
+    that :func:`local_output` computes for offsets shared by every step (the same operations)."""
+    T, K = taus.size, lam.size
+    ez = np.empty((T, K), dtype=np.complex128)
+    fac = np.empty((T, K, 4), dtype=np.complex128)
+    _factors_row(lam, beta, taus, ez, fac)
+    return ez, fac
+
+
+@njit(cache=True)
 def local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared):  # pragma: no cover - compiled
     """The exact output at offsets ``tau`` (S, T) [s] into S steps: ``xk`` (S, n) the states at
     the step starts, ``d`` (4, S) the input derivatives there, ``(lam, W, Winv, beta)`` the modes
     of ``A`` (:func:`wrdyn.timedomain.hold._modal_of`), ``c`` the output's row of ``C`` and
     ``direct`` its ``(D, E, F)``. ``shared``: every step has the offsets of ``tau[0]`` (their
-    factors computed once). Returns (S, T)."""
+    factors computed once: :func:`shared_factors`). Returns (S, T)."""
+    T, K = tau.shape[1], lam.size
+    if shared:
+        ez, fac = shared_factors(lam, beta, tau[0])
+    else:  # scratch: each point's factors in turn
+        ez = np.empty((T, K), dtype=np.complex128)
+        fac = np.empty((T, K, 4), dtype=np.complex128)
+    return evaluate(lam, W, Winv, beta, c, direct, xk, d, tau, ez, fac, shared)
+
+
+@njit(cache=True)
+def evaluate(lam, W, Winv, beta, c, direct, xk, d, tau, ez, fac, shared):  # pragma: no cover - compiled
+    """:func:`local_output` with the factors ``ez``, ``fac`` of shared offsets given (``shared``),
+    or as scratch for each point's own."""
     S, T = tau.shape
     n, K = W.shape
     out = np.empty((S, T))
     xq = np.empty(K, dtype=np.complex128)
     q = np.empty(K, dtype=np.complex128)
-    ez = np.empty((T, K), dtype=np.complex128)
-    fac = np.empty((T, K, 4), dtype=np.complex128)
-    if shared:
-        for t in range(T):
-            _factors(lam, beta, tau[0, t], ez[t], fac[t])
     for s in range(S):
         for i in range(K):
             acc = 0j
@@ -308,10 +385,10 @@ def local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared):  # pragma: 
                 acc += xk[s, j] * Winv[i, j]
             xq[i] = acc
         d0, d1, d2, d3 = d[0, s], d[1, s], d[2, s], d[3, s]
+        if not shared:  # this step's own offsets: their factors first, four at a time
+            _factors_row(lam, beta, tau[s], ez, fac)
         for t in range(T):
             ta = tau[s, t]
-            if not shared:
-                _factors(lam, beta, ta, ez[t], fac[t])
             for i in range(K):
                 qi = ez[t, i] * xq[i]
                 for r in range(4):

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kernel import _last, _sift_down, local_output, zoom
+from .kernel import _last, _sift_down, evaluate, local_output, zoom
 
 __all__ = ["modal_states", "search", "statistics_pass"]
 
@@ -311,7 +311,7 @@ def modal_states(ks, qs, coef, kern, lam, m):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def search(
-    lam, W, Winv, beta, c, direct, xk, d, segs, taus, shared, top, sign, offsets, passes, exact
+    lam, W, Winv, beta, c, direct, xk, d, segs, taus, shared, top, sign, offsets, passes, exact, ez0, fac0
 ):  # pragma: no cover - compiled
     """The peak search of :func:`wrdyn.timedomain.peaks.extreme` after its candidates, in one
     call: ``sign *`` the output on the steps ``segs`` at the offsets ``taus`` (S, T) (``shared``:
@@ -319,9 +319,14 @@ def search(
     step (the first), the ``exact`` best steps within 1e-4 of it (the largest first, the earliest
     of equal ones, then in step order) refined by :func:`~wrdyn.timedomain.kernel.zoom` (window
     ``top / (T - 1)``, ``top`` (S,) each step's length [s]), and the best of all (the earliest
-    step and offset of equal values). Returns ``(sign * value, step, offset [s])``."""
+    step and offset of equal values). ``ez0, fac0``: the factors of the shared offsets where they
+    are computed already (:func:`~wrdyn.timedomain.kernel.shared_factors`; empty otherwise).
+    Returns ``(sign * value, step, offset [s])``."""
     S, T = taus.shape
-    vals = local_output(lam, W, Winv, beta, c, direct, xk, d, taus, shared)
+    if shared and ez0.shape[0] == T:
+        vals = evaluate(lam, W, Winv, beta, c, direct, xk, d, taus, ez0, fac0, True)
+    else:
+        vals = local_output(lam, W, Winv, beta, c, direct, xk, d, taus, shared)
     peak = np.empty(S)
     jbest = np.empty(S, dtype=np.int64)
     i0 = 0
