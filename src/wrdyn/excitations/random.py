@@ -6,8 +6,6 @@ import math
 from collections.abc import Callable
 
 import numpy as np
-import scipy.fft
-import scipy.interpolate
 
 from ..validation import as_float_array, nonnegative, positive, real_scalar
 from .base import Profile
@@ -116,6 +114,9 @@ class RandomProfile(Profile):
         else:
             self.coef = self.amplitude * np.exp(1j * rng.uniform(0.0, 2.0 * np.pi, k.size))
         self.shortest_wavelength = 2.0 * np.pi / self.omega[-1]
+        import scipy.fft  # here: the measured route (and the CLI's start-up) never pays for them
+        import scipy.interpolate
+
         # fine grid by inverse real FFT
         n = scipy.fft.next_fast_len(
             int(max(math.ceil(length / (self.shortest_wavelength / oversample)), 2 * k[-1] + 2)), real=True

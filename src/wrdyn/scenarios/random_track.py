@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
 from ..excitations import RandomProfile
 from ..frequency import force_mean_square
@@ -100,6 +99,8 @@ def welch_psd(signal: np.ndarray, dt_s: float, segment_s: float) -> tuple[np.nda
     G : ndarray
         PSD [unit^2/(rad/s)] (= one-sided per-Hz estimate / 2).
     """
+    import scipy.signal  # here: the measured route (and the CLI's start-up) never pays for it
+
     nperseg = min(int(round(float(positive(segment_s, "segment_s")) / dt_s)), np.size(signal))
     f, P = scipy.signal.welch(signal, fs=1.0 / dt_s, nperseg=nperseg)
     return 2.0 * np.pi * f, P / 2.0

@@ -34,8 +34,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
-import scipy.signal
 
 from ..validation import positive
 from .statespace import StateSpace
@@ -98,6 +96,8 @@ def _propagate_modal(Phi: np.ndarray, b: np.ndarray, eta: np.ndarray, xi0: np.nd
     Phi, b, xi0 are real, so the modal sequences of a conjugate pair are conjugate: one complex
     first-order filter per pair (contributing ``2 Re``) and one real filter per real mode.
     """
+    import scipy.signal  # here: the measured route (and the CLI's start-up) never pays for it
+
     try:
         lam, V, Vinv = modes(Phi, what="Phi", cond_max=COND_MAX)
     except ValueError:

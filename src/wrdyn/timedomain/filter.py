@@ -32,7 +32,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.signal
 
 from ..models import Model
 from ..validation import as_float_array
@@ -144,6 +143,8 @@ class OutputFilter:
 
         Returns ``(y, zf)``: the output and the final section states, to continue a stream.
         """
+        import scipy.signal  # here: the measured route (and the CLI's start-up) never pays for it
+
         y = np.empty(eta.shape) if out is None else out
         zi = np.array(zi, dtype=float)
         tmp = np.empty(min(BLOCK, eta.size))

@@ -25,9 +25,9 @@ from contextlib import contextmanager
 from functools import lru_cache
 
 import numpy as np
-import scipy.signal
 
 from ..excitations.reconstruct import SPLINE_MARGIN, PolyInput, check_reconstruction, segment_polynomials
+from .butterworth import lowpass_sos, sections_steady_state
 from .hold import HoldResponse, simulate_hold
 from .statespace import StateSpace
 from .steps import time_step
@@ -64,10 +64,11 @@ def grid_steps(ss: StateSpace, speed_m_s: float, step_m: float) -> tuple[int, fl
 
 
 def lowpass(dt: float) -> np.ndarray:
-    """The 20 Hz Butterworth low-pass as second-order sections at ``1/dt`` [Hz]."""
+    """The 20 Hz Butterworth low-pass as second-order sections at ``1/dt`` [Hz] (bilinear,
+    prewarped: ``scipy.signal.butter(..., output="sos")``, :mod:`wrdyn.timedomain.butterworth`)."""
     if 1.0 / dt <= 2.0 * LOWPASS_HZ:
         raise ValueError(f"computation rate {1 / dt:.3g} Hz is too low for the {LOWPASS_HZ:g} Hz low-pass")
-    return scipy.signal.butter(LOWPASS_ORDER, LOWPASS_HZ, fs=1.0 / dt, output="sos")
+    return lowpass_sos(LOWPASS_ORDER, LOWPASS_HZ, 1.0 / dt)
 
 
 def transient_steps(
@@ -225,8 +226,8 @@ def lowpass_force(sos: np.ndarray, force: np.ndarray) -> np.ndarray:
 
 @lru_cache(maxsize=64)
 def _steady_state(sos: bytes, n: int) -> np.ndarray:
-    """``scipy.signal.sosfilt_zi`` of the sections, cached (one per plan)."""
-    return scipy.signal.sosfilt_zi(np.frombuffer(sos).reshape(n, 6))
+    """The sections' steady state for a unit input (``scipy.signal.sosfilt_zi``), cached (one per plan)."""
+    return sections_steady_state(np.frombuffer(sos).reshape(n, 6))
 
 
 # ---------------------------------------------------------------------------------------------

@@ -39,8 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
-import scipy.signal
 
+from .butterworth import controllable_form, sections_tf
 from .discretise import discretise
 from .statespace import StateSpace
 
@@ -88,7 +88,8 @@ def _lyapunov(lam, V, W, Q, continuous: bool) -> np.ndarray:
 
 
 def _filter_ss(sos: np.ndarray):
-    Af, Bf, Cf, Df = scipy.signal.zpk2ss(*scipy.signal.sos2zpk(sos))
+    """The low-pass as one system, the realisation of ``scipy.signal.zpk2ss(*sos2zpk(sos))``."""
+    Af, Bf, Cf, Df = controllable_form(*sections_tf(sos))
     return Af, Bf[:, 0], Cf[0], float(Df[0, 0])
 
 

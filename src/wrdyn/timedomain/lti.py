@@ -30,8 +30,6 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
-import scipy.signal
 
 from ..validation import as_float_array
 from .discretise import Discretisation, _propagate_modal, _propagate_scan, discretise
@@ -240,6 +238,8 @@ def refined_extrema(
     ``value_at(seg, tau)`` is the exact continuous output at ``t[seg] + tau``, ``0 <= tau <= dt``;
     bounded Brent search, ``xatol = 1e-10 dt`` (:meth:`LTIResponse.extrema`).
     """
+    import scipy.optimize  # here: the measured route (and the CLI's start-up) never pays for it
+
     vals = []
     for sign in (1.0, -1.0):
         ys = sign * y

@@ -13,9 +13,9 @@ import math
 from functools import lru_cache
 
 import numpy as np
-import scipy.signal
 
 from ..excitations.reconstruct import PolyInput
+from .butterworth import analog_prototype, controllable_form, poly_from_roots
 from .grid import LOWPASS_HZ, LOWPASS_ORDER, speed_runs
 from .hold import simulate_hold
 from .peaks import MAX_CANDIDATES, _margin
@@ -30,8 +30,10 @@ RUNS_FOR_RECURSION = 2
 
 @lru_cache(maxsize=1)
 def _prototype() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The analog Butterworth low-pass of :data:`LOWPASS_ORDER` at 1 rad/s, ``(A, B, c)``."""
-    A, B, C, _ = scipy.signal.zpk2ss(*scipy.signal.butter(LOWPASS_ORDER, 1.0, analog=True, output="zpk"))
+    """The analog Butterworth low-pass of :data:`LOWPASS_ORDER` at 1 rad/s, ``(A, B, c)``: the
+    realisation of ``scipy.signal.zpk2ss(*butter(LOWPASS_ORDER, 1.0, analog=True, output="zpk"))``."""
+    _, poles, gain = analog_prototype(LOWPASS_ORDER)
+    A, B, C, _ = controllable_form(np.array([gain]), poly_from_roots(poles))
     return A, B[:, 0], C[0]
 
 
@@ -58,6 +60,8 @@ def _lowpass_run(u: np.ndarray, dt: float, xc: np.ndarray) -> tuple[np.ndarray, 
     state of the analog filter in time scaled by its cut-off (``x' = w (A x + B u)``), so it is
     carried across a change of ``dt``. Returns ``(y, state at u[-1])``.
     """
+    import scipy.signal  # only here (a run of one speed): the other routes never import it
+
     A, B, Minv, dd, lam, V, Vinv, bm, cm = _bilinear(float(dt))
     a, n = dt / 2.0, A.shape[0]
     z0 = xc - a * (A @ xc) - a * B * u[0]  # (I - a A) xc - a B u0
