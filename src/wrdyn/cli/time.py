@@ -18,11 +18,6 @@ from collections.abc import Callable, Iterator
 from ..excitations.random import OVERSAMPLE, grid_points
 from ..scenarios.isolated import ISOLATED_SHAPES, isolated_response
 from ..scenarios.joints import joint_steady_state, joint_transient
-from ..scenarios.random_track import (
-    DEFAULT_WAVELENGTH_BAND_M,
-    default_wavelength_band,
-    random_track_response,
-)
 from ..scenarios.response import ProfileResponse
 from ..units import unit_key
 from ..validation import max_samples
@@ -251,6 +246,8 @@ def _add_random(p: argparse.ArgumentParser) -> None:
         "--track-length-m", default="20000", metavar="M", help="length of the realisation [m] (20000)"
     )
     p.add_argument("--seed", default="1", metavar="N", help="random seed (1)")
+    from ..scenarios.random_track import DEFAULT_WAVELENGTH_BAND_M  # here: `wrdyn profile` shares this module
+
     lo, hi = DEFAULT_WAVELENGTH_BAND_M
     p.add_argument(
         "--wavelength-min-m",
@@ -280,6 +277,8 @@ def _run_random(args: argparse.Namespace) -> int:
     lam_min = optional_value(args.wavelength_min_m, "--wavelength-min-m", domain("--wavelength-min-m"))
     lam_max = optional_value(args.wavelength_max_m, "--wavelength-max-m", domain("--wavelength-max-m"))
     _check_band(args, spectrum, length, lam_min, lam_max)
+    from ..scenarios.random_track import random_track_response  # here: `wrdyn profile` shares this module
+
     results = []  # for --plot only: the table streams
     writer = CaseWriter(args)
     for case, model, (kmh, v) in _combinations(args):
@@ -327,6 +326,8 @@ def _run_random(args: argparse.Namespace) -> int:
 
 def _check_band(args, spectrum, length: float, lam_min: float | None, lam_max: float | None) -> None:
     """The band's order, its longest wavelength against the track, and enough spectral lines."""
+    from ..scenarios.random_track import default_wavelength_band  # here: `wrdyn profile` shares this module
+
     lo_def, hi_def = default_wavelength_band(spectrum, length)
     lo = lo_def if lam_min is None else lam_min
     hi = hi_def if lam_max is None else lam_max
