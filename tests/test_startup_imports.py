@@ -38,6 +38,8 @@ cli("assess", {sections!r}, "--speed-kmh", "120", "--scheduler", "in-process", "
 check("wrdyn assess, one speed")
 cli("assess", {ramp!r}, "--scheduler", "in-process", "--quiet")
 check("wrdyn assess, the speed column (varying)")
+cli("assess", {near!r}, "--scheduler", "in-process", "--quiet")
+check("wrdyn assess, a speed column of one rounded speed (run by run)")
 from wrdyn.assess import PAPER_VEHICLE, InProcessScheduler, assess_files
 rows, rejected = assess_files([{sections!r}], InProcessScheduler(), [PAPER_VEHICLE], [80.0], 100.0)
 assert rows and rejected == 0
@@ -46,10 +48,19 @@ print(json.dumps(seen))
 """
 
 
-def test_measured_route_imports_no_heavy_scipy():
-    code = CHILD.format(heavy=HEAVY, profile=PROFILE, sections=SECTIONS, ramp=RAMP)
+def _near_constant_speed(path: Path) -> str:
+    """A recording whose speed column varies by 0.01 km/h: one speed after rounding to 0.1 km/h."""
+    lines = ["position_m,irregularity_mm,speed_kmh"]
+    lines += [f"{0.25 * i:.2f},{(i % 7) * 0.3:.1f},{120.0 + 0.01 * (i % 2):.2f}" for i in range(401)]
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+def test_measured_route_imports_no_heavy_scipy(tmp_path):
+    near = _near_constant_speed(tmp_path / "near.csv")
+    code = CHILD.format(heavy=HEAVY, profile=PROFILE, sections=SECTIONS, ramp=RAMP, near=near)
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert out.returncode == 0, out.stderr
     seen = json.loads(out.stdout.strip().splitlines()[-1])
-    assert len(seen) == 4
+    assert len(seen) == 5
     assert all(not mods for mods in seen.values()), seen

@@ -2,9 +2,11 @@
 solver (:func:`wrdyn.timedomain.hold.simulate_hold`), its end state the next run's start.
 
 The route of :func:`wrdyn.timedomain.grid.varying_grid_response` for a section of one speed (the
-one-speed numbers, bit for bit) and for a model without a safe modal form; otherwise the
-time-varying recursion of :mod:`wrdyn.timedomain.varying` gives the same numbers to rounding at
-a fraction of the cost (~1 ms per run here).
+one-speed solver's numbers, bit for bit, and the one-speed route's low-pass,
+:func:`wrdyn.timedomain.grid.lowpass_force`) and for a model without a safe modal form (the
+low-pass run by run, its analog state carried: the one place that imports scipy.signal, for
+``lfilter``); otherwise the time-varying recursion of :mod:`wrdyn.timedomain.varying` gives the
+same numbers to rounding at a fraction of the cost (~1 ms per run here).
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ import numpy as np
 
 from ..excitations.reconstruct import PolyInput
 from .butterworth import analog_prototype, controllable_form, poly_from_roots
-from .grid import LOWPASS_HZ, LOWPASS_ORDER, speed_runs
+from .grid import LOWPASS_HZ, LOWPASS_ORDER, lowpass, lowpass_force, speed_runs
 from .hold import simulate_hold
 from .peaks import MAX_CANDIDATES, _margin
 from .statespace import StateSpace
@@ -60,7 +62,7 @@ def _lowpass_run(u: np.ndarray, dt: float, xc: np.ndarray) -> tuple[np.ndarray, 
     state of the analog filter in time scaled by its cut-off (``x' = w (A x + B u)``), so it is
     carried across a change of ``dt``. Returns ``(y, state at u[-1])``.
     """
-    import scipy.signal  # only here (a run of one speed): the other routes never import it
+    import scipy.signal  # only here (several runs, A without a safe modal form): rare
 
     A, B, Minv, dd, lam, V, Vinv, bm, cm = _bilinear(float(dt))
     a, n = dt / 2.0, A.shape[0]
@@ -143,7 +145,8 @@ def runs_grid_response(
     m = int(substeps)
     runs, x0, dq, filt = [], "equilibrium", [], []
     xc = None
-    for a, b in speed_runs(speeds):
+    parts = speed_runs(speeds)
+    for a, b in parts:
         V = float(speeds[a])
         dt = step_m / (m * V)
         inp = PolyInput(coef[a:b], step_m, m, V)
@@ -152,7 +155,10 @@ def runs_grid_response(
         y = resp.y[i_dq]
         runs.append((a * m, resp))
         dq.append(y[:-1])
-        if filtered:
+        if filtered and len(parts) == 1:  # one speed: the one-speed route's filter (no analog state to carry)
+            yf = lowpass_force(lowpass(dt), y)
+            filt.append(yf[:-1])
+        elif filtered:
             if xc is None:  # the filter's steady state at the first force
                 An, Bn, _ = _prototype()
                 xc = np.linalg.solve(An, -Bn * y[0])
