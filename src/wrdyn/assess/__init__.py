@@ -10,7 +10,8 @@ from static equilibrium at its first value, and summarised as:
 * ``rms_force_N`` over the computation samples;
 * ``q9985_force_N`` (and ``q0015_force_N``): the 99.85 % (0.15 %) percentile of the force
   low-pass filtered at 20 Hz, EN 14363-style. The filter is a causal 4th-order Butterworth
-  (``scipy.signal.butter``, bilinear, at the computation rate), started in its steady state for
+  (bilinear, prewarped, at the computation rate: :mod:`wrdyn.timedomain.butterworth`, the design
+  of ``scipy.signal.butter``), started in its steady state for
   the first force value. Causal, so a chunk needs only the past, like the solver.
 
 Everything is a pure function of the inputs and the chunk partition (a function of the section
