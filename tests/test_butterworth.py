@@ -17,6 +17,8 @@ import numpy as np
 import pytest
 import scipy.signal
 
+from wrdyn.models import make_model, model_names
+from wrdyn.timedomain import leadin
 from wrdyn.timedomain.butterworth import (
     analog_prototype,
     controllable_form,
@@ -25,7 +27,8 @@ from wrdyn.timedomain.butterworth import (
     sections_steady_state,
     sections_tf,
 )
-from wrdyn.timedomain.grid import LOWPASS_HZ, lowpass
+from wrdyn.timedomain.grid import LOWPASS_HZ, LOWPASS_ORDER, grid_steps, lowpass, transient_steps
+from wrdyn.timedomain.hold_wheels import wheel_inputs, wheel_systems
 
 EPS = np.finfo(float).eps
 ORDERS = range(1, 9)
@@ -127,3 +130,25 @@ def test_bad_arguments_name_themselves():
         lowpass_sos(4, 600.0, 1000.0)
     with pytest.raises(ValueError, match="proper"):
         controllable_form(np.ones(3), np.ones(2))
+
+
+def _scipy_filter_ss(sos):
+    """The lead-in rule's filter realisation as main computed it (scipy.signal)."""
+    Af, Bf, Cf, Df = scipy.signal.zpk2ss(*scipy.signal.sos2zpk(sos))
+    return Af, Bf[:, 0], Cf[0], float(Df[0, 0])
+
+
+@pytest.mark.parametrize("name", model_names())
+def test_lead_in_lengths_are_those_of_scipys_filter(name, monkeypatch):
+    positions, systems = wheel_systems(make_model(name))
+    ss, inputs = systems[0], wheel_inputs(systems)
+    ours = {}
+    cases = [(kmh, step) for kmh in (40.0, 120.0, 250.0) for step in (0.1, 0.25)]
+    for kmh, step in cases:
+        _, dt = grid_steps(ss, kmh / 3.6, step)
+        ours[kmh, step] = transient_steps(ss, dt, lowpass(dt), inputs=inputs)
+    monkeypatch.setattr(leadin, "_filter_ss", _scipy_filter_ss)
+    for kmh, step in cases:
+        _, dt = grid_steps(ss, kmh / 3.6, step)
+        sos = scipy.signal.butter(LOWPASS_ORDER, LOWPASS_HZ, fs=1.0 / dt, output="sos")
+        assert transient_steps(ss, dt, sos, inputs=inputs) == ours[kmh, step], (kmh, step)
