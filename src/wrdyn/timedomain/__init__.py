@@ -21,7 +21,8 @@ rule and the one "safely diagonalisable" guard), :mod:`.hold` (the exact respons
 piecewise-cubic input: a reconstructed sampled profile) and :mod:`.grid` (a sampled profile run at
 one speed: step, lead-in, low-pass; shared by ``wrdyn profile`` and ``wrdyn assess``). Every
 public name of these modules is re-exported
-here.
+here. :mod:`.butterworth` (the 20 Hz low-pass's design in numpy, so that the measured route does
+not import scipy.signal) is used by :mod:`.grid`, :mod:`.leadin` and :mod:`.runs`, not re-exported.
 """
 
 from __future__ import annotations
