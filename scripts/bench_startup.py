@@ -8,6 +8,11 @@ run, the writer; output to a pipe): best and median of ``--repeats`` runs after 
 numba's own per-process cost (its import, the target initialisation at the first cached-kernel
 load, each kernel's load).
 
+Python's bytecode cache is allowed in the children (``PYTHONDONTWRITEBYTECODE`` removed, so the
+warm-up run writes ``__pycache__`` and later runs load it, as in a user's installation);
+``--no-bytecode`` keeps the environment's setting (where it is set, every run compiles wrdyn's
+~60 modules from source: 0.2-0.3 s more here).
+
 ``--src DIR`` measures another tree's ``src`` (e.g. an export of main: ``git archive main | tar
 -x -C /tmp/main``) with this interpreter, its examples from ``DIR/..``; the 1-minute load average
 is printed before and after, since the 2 cores are shared.
@@ -80,8 +85,10 @@ print(t_import, t_init, *loads)
 """
 
 
-def _env(src: Path | None) -> dict[str, str]:
+def _env(src: Path | None, bytecode: bool) -> dict[str, str]:
     env = dict(os.environ)
+    if bytecode:
+        env.pop("PYTHONDONTWRITEBYTECODE", None)
     if src is not None:
         env["PYTHONPATH"] = str(src) + os.pathsep + env.get("PYTHONPATH", "")
     return env
@@ -145,10 +152,13 @@ def main() -> None:
         "--src", type=Path, default=None, help="the src directory to measure (default: this tree's)"
     )
     ap.add_argument("--top", type=int, default=12, help="import-time entries shown")
+    ap.add_argument(
+        "--no-bytecode", action="store_true", help="keep PYTHONDONTWRITEBYTECODE (compile from source)"
+    )
     args = ap.parse_args()
     src = args.src.resolve() if args.src else None
     cwd = src.parent if src else ROOT
-    env = _env(src)
+    env = _env(src, bytecode=not args.no_bytecode)
     where = subprocess.run(
         [sys.executable, "-c", "import wrdyn; print(wrdyn.__file__)"],
         check=True,
@@ -157,7 +167,9 @@ def main() -> None:
         env=env,
         cwd=cwd,
     ).stdout.strip()
-    print(f"wrdyn from {where}; load average {_load()}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
+    cache = "no bytecode cache" if env.get("PYTHONDONTWRITEBYTECODE") else "bytecode cache on"
+    stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
+    print(f"wrdyn from {where}; {cache}; load average {_load()}; {stamp}")
     print(f"\nwhole commands, {args.repeats} runs after a warm-up [s]\n")
     print("| command | wall best | wall median | CPU best | CPU median |\n|---|---|---|---|---|")
     for argv in COMMANDS.values():
