@@ -2,9 +2,11 @@
 solver (:func:`wrdyn.timedomain.hold.simulate_hold`), its end state the next run's start.
 
 The route of :func:`wrdyn.timedomain.grid.varying_grid_response` for a section of one speed (the
-one-speed numbers, bit for bit) and for a model without a safe modal form; otherwise the
-time-varying recursion of :mod:`wrdyn.timedomain.varying` gives the same numbers to rounding at
-a fraction of the cost (~1 ms per run here).
+one-speed solver's numbers, bit for bit, and the one-speed route's low-pass,
+:func:`wrdyn.timedomain.grid.lowpass_force`) and for a model without a safe modal form (the
+low-pass run by run, its analog state carried: the one place that imports scipy.signal, for
+``lfilter``); otherwise the time-varying recursion of :mod:`wrdyn.timedomain.varying` gives the
+same numbers to rounding at a fraction of the cost (~1 ms per run here).
 """
 
 from __future__ import annotations
@@ -13,10 +15,10 @@ import math
 from functools import lru_cache
 
 import numpy as np
-import scipy.signal
 
 from ..excitations.reconstruct import PolyInput
-from .grid import LOWPASS_HZ, LOWPASS_ORDER, speed_runs
+from .butterworth import analog_prototype, controllable_form, poly_from_roots
+from .grid import LOWPASS_HZ, LOWPASS_ORDER, lowpass, lowpass_force, speed_runs
 from .hold import simulate_hold
 from .peaks import MAX_CANDIDATES, _margin
 from .statespace import StateSpace
@@ -30,8 +32,10 @@ RUNS_FOR_RECURSION = 2
 
 @lru_cache(maxsize=1)
 def _prototype() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The analog Butterworth low-pass of :data:`LOWPASS_ORDER` at 1 rad/s, ``(A, B, c)``."""
-    A, B, C, _ = scipy.signal.zpk2ss(*scipy.signal.butter(LOWPASS_ORDER, 1.0, analog=True, output="zpk"))
+    """The analog Butterworth low-pass of :data:`LOWPASS_ORDER` at 1 rad/s, ``(A, B, c)``: the
+    realisation of ``scipy.signal.zpk2ss(*butter(LOWPASS_ORDER, 1.0, analog=True, output="zpk"))``."""
+    _, poles, gain = analog_prototype(LOWPASS_ORDER)
+    A, B, C, _ = controllable_form(np.array([gain]), poly_from_roots(poles))
     return A, B[:, 0], C[0]
 
 
@@ -58,6 +62,8 @@ def _lowpass_run(u: np.ndarray, dt: float, xc: np.ndarray) -> tuple[np.ndarray, 
     state of the analog filter in time scaled by its cut-off (``x' = w (A x + B u)``), so it is
     carried across a change of ``dt``. Returns ``(y, state at u[-1])``.
     """
+    import scipy.signal  # only here (several runs, A without a safe modal form): rare
+
     A, B, Minv, dd, lam, V, Vinv, bm, cm = _bilinear(float(dt))
     a, n = dt / 2.0, A.shape[0]
     z0 = xc - a * (A @ xc) - a * B * u[0]  # (I - a A) xc - a B u0
@@ -139,7 +145,8 @@ def runs_grid_response(
     m = int(substeps)
     runs, x0, dq, filt = [], "equilibrium", [], []
     xc = None
-    for a, b in speed_runs(speeds):
+    parts = speed_runs(speeds)
+    for a, b in parts:
         V = float(speeds[a])
         dt = step_m / (m * V)
         inp = PolyInput(coef[a:b], step_m, m, V)
@@ -148,7 +155,10 @@ def runs_grid_response(
         y = resp.y[i_dq]
         runs.append((a * m, resp))
         dq.append(y[:-1])
-        if filtered:
+        if filtered and len(parts) == 1:  # one speed: the one-speed route's filter (no analog state to carry)
+            yf = lowpass_force(lowpass(dt), y)
+            filt.append(yf[:-1])
+        elif filtered:
             if xc is None:  # the filter's steady state at the first force
                 An, Bn, _ = _prototype()
                 xc = np.linalg.solve(An, -Bn * y[0])
