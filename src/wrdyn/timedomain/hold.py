@@ -279,16 +279,18 @@ class HoldResponse:
             tau = np.ascontiguousarray(np.broadcast_to(tau, (k.size, tau.shape[-1])))
             return local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared)
 
-        def search_passes(taus, sign, top, shared):
-            """The peak search after its candidates on these steps, compiled
-            (:func:`wrdyn.timedomain.kernel_pass.search`): ``taus`` (len(k), T) the scan's offsets
-            (``shared``: all ``taus[0]``), ``top`` the steps' lengths [s]. Returns ``(value, step,
-            offset [s])``."""
-            taus = np.ascontiguousarray(np.broadcast_to(np.asarray(taus, dtype=float), (k.size, points)))
-            top = np.ascontiguousarray(np.broadcast_to(np.asarray(top, dtype=float).reshape(-1), (k.size,)))
+        def search_passes(taus, sign, top, shared, part=slice(None)):
+            """The peak search after its candidates on these steps (``part`` of them: a slice),
+            compiled (:func:`wrdyn.timedomain.kernel_pass.search`): ``taus`` (steps, T) the scan's
+            offsets (``shared``: all ``taus[0]``), ``top`` the steps' lengths [s]. Returns
+            ``(value, step, offset [s])``."""
+            ks = k[part].astype(np.int64)
+            taus = np.ascontiguousarray(np.broadcast_to(np.asarray(taus, dtype=float), (ks.size, points)))
+            top = np.ascontiguousarray(np.broadcast_to(np.asarray(top, dtype=float).reshape(-1), (ks.size,)))
             ez0, fac0 = _scan_factors(_key(lam), _key(beta), taus[0].tobytes()) if shared else _NO_FACTORS
             args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT, ez0, fac0)
-            v, step, t = search(lam, W, Winv, beta, c, direct, xk, d, k.astype(np.int64), *args)
+            x_part, d_part = np.ascontiguousarray(xk[part]), np.ascontiguousarray(d[:, part])
+            v, step, t = search(lam, W, Winv, beta, c, direct, x_part, d_part, ks, *args)
             return float(v), int(step), float(t)
 
         modal_output.search = search_passes

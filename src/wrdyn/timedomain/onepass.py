@@ -23,7 +23,7 @@ import numpy as np
 
 from ..excitations.reconstruct import PolyInput
 from .hold import HoldResponse, _discrete
-from .peaks import _margin, largest_candidates, search_candidates
+from .peaks import _margin, largest_candidates, search_both
 from .recursion import ORDER, kept_modes, modal_recursion
 from .statespace import StateSpace
 
@@ -134,6 +134,5 @@ def one_pass_statistics(
     if not math.isfinite(sum_sq):  # a value that is not finite reaches every later force
         raise ValueError("the input polynomials must be finite")
     resp = HoldResponse(model, dt, inputs, {}, {}, _StepStarts(qs, form, rec.lam, inputs.m, rec.W))
-    maximum = search_candidates(resp, i, 1.0, c0, c1, largest_candidates(kp, vp))
-    minimum = search_candidates(resp, i, -1.0, c0, c1, largest_candidates(km, vm))
+    maximum, minimum = search_both(resp, i, c0, c1, largest_candidates(kp, vp), largest_candidates(km, vm))
     return PassStatistics(end - c0, float(sum_sq), maximum, minimum, top, bottom)

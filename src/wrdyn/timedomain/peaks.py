@@ -16,7 +16,14 @@ import numpy as np
 
 from .statespace import StateSpace
 
-__all__ = ["MAX_CANDIDATES", "extreme", "largest_candidates", "search_candidates"]
+__all__ = [
+    "MAX_CANDIDATES",
+    "candidate_steps",
+    "extreme",
+    "largest_candidates",
+    "search_both",
+    "search_candidates",
+]
 
 #: Candidate peaks scanned at most: a periodic or flat track has thousands of (nearly) equal
 #: sampled peaks, and scanning all of them cost 13-15 s and 2 GB on a flat 10 km section.
@@ -83,6 +90,30 @@ def extreme(
     return search_candidates(resp, output, sign, c0, c1, k, dt_steps)
 
 
+def candidate_steps(k: np.ndarray, c0: int, c1: int) -> np.ndarray:
+    """The steps the search scans for the candidate samples ``k``: each candidate's two steps
+    (before and after it) within ``c0 .. c1 - 1``, in order."""
+    return np.unique(np.clip(np.concatenate((k - 1, k)), c0, max(c0, c1 - 1)))
+
+
+def search_both(
+    resp, output: int, c0: int, c1: int, k_max: np.ndarray, k_min: np.ndarray
+) -> tuple[tuple[float, int, float], tuple[float, int, float]]:
+    """``(maximum, minimum)`` of :func:`search_candidates` from each one's candidate samples, with
+    the states and inputs of both sets of steps gathered at once (the same numbers; one step).
+    ``resp`` offers ``_local`` with a compiled ``search``; otherwise each sign is searched alone."""
+    segs = [candidate_steps(k, c0, c1) for k in (k_max, k_min)]
+    at = resp._local(np.concatenate(segs), output, _SCAN)
+    if not hasattr(at, "search"):
+        return tuple(search_candidates(resp, output, s, c0, c1, k) for s, k in ((1.0, k_max), (-1.0, k_min)))
+    n = segs[0].size
+    taus = _scan_offsets(resp.dt)
+    return (
+        at.search(taus, 1.0, resp.dt, True, slice(0, n)),
+        at.search(taus, -1.0, resp.dt, True, slice(n, None)),
+    )
+
+
 def search_candidates(
     resp, output: int, sign: float, c0: int, c1: int, k: np.ndarray, dt_steps: np.ndarray | None = None
 ) -> tuple[float, int, float]:
@@ -90,8 +121,7 @@ def search_candidates(
     response on the steps around the candidate samples ``k`` (:func:`largest_candidates`), within
     the steps ``c0 .. c1 - 1``; ``resp`` needs only ``_local`` (and ``dt``). Returns ``(value,
     step, offset [s])``."""
-    lo_seg, hi_seg = c0, max(c0, c1 - 1)
-    segs = np.unique(np.clip(np.concatenate((k - 1, k)), lo_seg, hi_seg))
+    segs = candidate_steps(k, c0, c1)
     if dt_steps is None:
         dts = resp.dt
         taus = np.broadcast_to(_scan_offsets(dts), (segs.size, _SCAN))
