@@ -16,6 +16,7 @@ from wrdyn.timedomain import kernel
 from wrdyn.timedomain.grid import grid_statistics, lowpass
 from wrdyn.timedomain.hold import _discrete
 from wrdyn.timedomain.kernel_pass import modal_states, statistics_pass
+from wrdyn.timedomain.onepass import _scratch
 from wrdyn.timedomain.recursion import ORDER, kept_modes, modal_recursion
 
 RNG = np.random.default_rng(41)
@@ -62,7 +63,7 @@ def test_statistics_pass_is_the_stored_passes(model, kind):
         (100, 100, 100, 101, 0.0, (1, 1)),
     ):
         qs, sum_sq, kp, vp, km, vm, top, bottom = statistics_pass(
-            *form, rec.lam, rec.q0, rec.cw, sos, zi, lo, hi, t0, t1, margin, *tails
+            *form, rec.lam, rec.q0, rec.cw, sos, zi, lo, hi, t0, t1, margin, *tails, *_scratch(n, q.size)
         )
         assert np.array_equal(qs, q[:, ::m])
         for sign, k, v in ((1.0, kp, vp), (-1.0, km, vm)):
@@ -75,11 +76,11 @@ def test_statistics_pass_is_the_stored_passes(model, kind):
 
 @pytest.mark.parametrize("model", MODELS)
 def test_modal_states_are_the_stored_states(model):
-    form, rec, *_, m = _pass_inputs(model, "random")
+    form, rec, sos, zi, m = _pass_inputs(model, "random")
     q, y = kernel.hold_pass(*form, rec.lam, rec.q0, rec.cw)
     n = y.shape[1]
     qs = statistics_pass(
-        *form, rec.lam, rec.q0, rec.cw, *_pass_inputs(model, "random")[2:4], 0, n - 1, 0, n, 0.1, 1, 1
+        *form, rec.lam, rec.q0, rec.cw, sos, zi, 0, n - 1, 0, n, 0.1, 1, 1, *_scratch(n, q.size)
     )[0]
     ks = np.concatenate(([0, n - 1, m, m - 1], RNG.integers(0, n, size=40))).astype(np.int64)
     assert np.array_equal(modal_states(ks, qs, form[0], form[1], rec.lam, m), q[:, ks])

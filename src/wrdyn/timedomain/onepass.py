@@ -16,6 +16,7 @@ None where ``Phi`` has no safe modal form (the caller then runs the stored-array
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -61,6 +62,22 @@ class _StepStarts:
 
         q = modal_states(np.asarray(k, dtype=np.int64), self.qs, self.coef, self.kern, self.lam, self.m)
         return (q.T @ self.W.T).real
+
+
+_SCRATCH = threading.local()  # .arrays: (candidates (2, c), their values (2, c), states (q,))
+
+
+def _scratch(candidates: int, states: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """This thread's scratch of :func:`statistics_pass`, at least this large: kept between chunks
+    (a 10 km chunk's buffers are ~7 MB; mapped and faulted afresh on every call, they cost more
+    than the statistics' tests). Its states are read before the next call (the peak search)."""
+    have = getattr(_SCRATCH, "arrays", None)
+    if have is None or have[0].shape[1] < candidates or have[2].size < states:
+        c = max(candidates, 0 if have is None else have[0].shape[1])
+        q = max(states, 0 if have is None else have[2].size)
+        have = (np.empty((2, c), dtype=np.int64), np.empty((2, c)), np.empty(q, dtype=np.complex128))
+        _SCRATCH.arrays = have
+    return have
 
 
 @lru_cache(maxsize=256)
@@ -128,8 +145,9 @@ def one_pass_statistics(
     lo, hi = c0, min(max(c0, c1 - 1) + 1, n - 1)
     margin = _margin(model, dt)
     zi = np.ascontiguousarray(zi, dtype=float)
+    ws = _scratch(hi - lo + 1, rec.lam.size * (inputs.coef.shape[0] + 1))
     qs, sum_sq, kp, vp, km, vm, top, bottom = statistics_pass(
-        *form, rec.lam, q0, rec.cw, sos, zi, lo, hi, c0, end, margin, int(tails[0]), int(tails[1])
+        *form, rec.lam, q0, rec.cw, sos, zi, lo, hi, c0, end, margin, int(tails[0]), int(tails[1]), *ws
     )
     if not math.isfinite(sum_sq):  # a value that is not finite reaches every later force
         raise ValueError("the input polynomials must be finite")
