@@ -63,7 +63,7 @@ def test_statistics_pass_is_the_stored_passes(model, kind):
         (100, 100, 100, 101, 0.0, (1, 1)),
     ):
         qs, sum_sq, kp, vp, km, vm, top, bottom = statistics_pass(
-            *form, rec.lam, rec.q0, rec.cw, sos, zi, lo, hi, t0, t1, margin, *tails, *_scratch(n, q.size)
+            *form, rec.lam, rec.q0, rec.cw, sos, zi, lo, hi, t0, t1, margin, *tails, _scratch(q.size)
         )
         assert np.array_equal(qs, q[:, ::m])
         for sign, k, v in ((1.0, kp, vp), (-1.0, km, vm)):
@@ -80,7 +80,7 @@ def test_modal_states_are_the_stored_states(model):
     q, y = kernel.hold_pass(*form, rec.lam, rec.q0, rec.cw)
     n = y.shape[1]
     qs = statistics_pass(
-        *form, rec.lam, rec.q0, rec.cw, sos, zi, 0, n - 1, 0, n, 0.1, 1, 1, *_scratch(n, q.size)
+        *form, rec.lam, rec.q0, rec.cw, sos, zi, 0, n - 1, 0, n, 0.1, 1, 1, _scratch(q.size)
     )[0]
     ks = np.concatenate(([0, n - 1, m, m - 1], RNG.integers(0, n, size=40))).astype(np.int64)
     assert np.array_equal(modal_states(ks, qs, form[0], form[1], rec.lam, m), q[:, ks])

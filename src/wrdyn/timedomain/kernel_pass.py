@@ -112,8 +112,6 @@ def statistics_pass(
     margin,
     k_top,
     k_bottom,
-    ws_i,
-    ws_f,
     ws_q,
 ):  # pragma: no cover - compiled
     """The exact response's force and its statistics in one pass (module docstring).
@@ -124,9 +122,9 @@ def statistics_pass(
     samples ``lo .. hi`` (inclusive); the sum of squares and the ``k_top`` largest / ``k_bottom``
     smallest filtered values over the samples ``t0 .. t1 - 1``.
 
-    ``ws_i`` (2, >= hi - lo + 1) int64, ``ws_f`` (2, >= hi - lo + 1) and ``ws_q`` (>= K (S + 1),)
-    complex are the caller's scratch (the candidates of both signs, the states): kept between calls
-    so that a chunk does not map and fault fresh memory (:func:`wrdyn.timedomain.onepass`).
+    ``ws_q`` (>= K (S + 1),) complex is the caller's scratch for the states, kept between calls so
+    that a chunk does not map and fault fresh memory for them (:func:`wrdyn.timedomain.onepass`).
+    The candidates' buffers are sample-sized but only their used part is ever touched.
 
     Returns ``(q at the grid-step starts (K, S + 1): a view of ws_q, sum of squares, (indices,
     values) of the maximum's candidates, of the minimum's (values of -force), tails top, tails
@@ -146,8 +144,8 @@ def statistics_pass(
     b0, b1, b2, a1, a2 = sos[0, 0], sos[0, 1], sos[0, 2], sos[0, 4], sos[0, 5]
     e0, e1, e2, f1, f2 = sos[1, 0], sos[1, 1], sos[1, 2], sos[1, 4], sos[1, 5]
     n_c = hi - lo + 1
-    cand_p, val_p = ws_i[0, :n_c], ws_f[0, :n_c]
-    cand_m, val_m = ws_i[1, :n_c], ws_f[1, :n_c]
+    cand_p, val_p = np.empty(n_c, dtype=np.int64), np.empty(n_c)
+    cand_m, val_m = np.empty(n_c, dtype=np.int64), np.empty(n_c)
     np_, nm = 0, 0
     best_p = best_m = -np.inf
     arg_p = arg_m = lo

@@ -64,19 +64,18 @@ class _StepStarts:
         return (q.T @ self.W.T).real
 
 
-_SCRATCH = threading.local()  # .arrays: (candidates (2, c), their values (2, c), states (q,))
+_SCRATCH = threading.local()  # .states: the states' buffer of statistics_pass
 
 
-def _scratch(candidates: int, states: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """This thread's scratch of :func:`statistics_pass`, at least this large: kept between chunks
-    (a 10 km chunk's buffers are ~7 MB; mapped and faulted afresh on every call, they cost more
-    than the statistics' tests). Its states are read before the next call (the peak search)."""
-    have = getattr(_SCRATCH, "arrays", None)
-    if have is None or have[0].shape[1] < candidates or have[2].size < states:
-        c = max(candidates, 0 if have is None else have[0].shape[1])
-        q = max(states, 0 if have is None else have[2].size)
-        have = (np.empty((2, c), dtype=np.int64), np.empty((2, c)), np.empty(q, dtype=np.complex128))
-        _SCRATCH.arrays = have
+def _scratch(states: int) -> np.ndarray:
+    """This thread's buffer for the states of :func:`statistics_pass` (complex, at least
+    ``states`` long), kept between chunks: mapped and faulted afresh for every chunk it cost more
+    than the statistics' tests (640 KB per 10 km chunk of one mode). Read before the next call
+    (by the peak search); grown, never shrunk (the largest chunk's K (S + 1) values)."""
+    have = getattr(_SCRATCH, "states", None)
+    if have is None or have.size < states:
+        have = np.empty(states, dtype=np.complex128)
+        _SCRATCH.states = have
     return have
 
 
@@ -145,9 +144,9 @@ def one_pass_statistics(
     lo, hi = c0, min(max(c0, c1 - 1) + 1, n - 1)
     margin = _margin(model, dt)
     zi = np.ascontiguousarray(zi, dtype=float)
-    ws = _scratch(hi - lo + 1, rec.lam.size * (inputs.coef.shape[0] + 1))
+    ws = _scratch(rec.lam.size * (inputs.coef.shape[0] + 1))
     qs, sum_sq, kp, vp, km, vm, top, bottom = statistics_pass(
-        *form, rec.lam, q0, rec.cw, sos, zi, lo, hi, c0, end, margin, int(tails[0]), int(tails[1]), *ws
+        *form, rec.lam, q0, rec.cw, sos, zi, lo, hi, c0, end, margin, int(tails[0]), int(tails[1]), ws
     )
     if not math.isfinite(sum_sq):  # a value that is not finite reaches every later force
         raise ValueError("the input polynomials must be finite")
