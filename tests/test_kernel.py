@@ -12,7 +12,7 @@ import scipy.signal
 from wrdyn.assess import PAPER_VEHICLE, Vehicle, chunk_tasks, run_plan, synthetic_section
 from wrdyn.assess.chunks import assess_chunk
 from wrdyn.excitations.reconstruct import PolyInput, segment_polynomials
-from wrdyn.timedomain import kernel
+from wrdyn.timedomain import kernel, kernel_eval
 from wrdyn.timedomain.hold import ORDER, _modal_of, _phi, simulate_hold
 
 RNG = np.random.default_rng(14)
@@ -302,8 +302,8 @@ def test_factors_in_lockstep_are_the_one_point_factors(dtype):
     if dtype is float:  # real modes (np.linalg.eig gives a real array then)
         lam, beta = lam.real.copy(), beta.real.copy()
     taus = np.concatenate((np.linspace(0.0, 2.5e-3, 33), RNG.uniform(0.0, 5e-3, size=18)))
-    ez, fac = kernel.shared_factors(lam, beta, taus)
+    ez, fac = kernel_eval.shared_factors(lam, beta, taus)
     for t, ta in enumerate(taus):
         e1, f1 = np.empty(lam.size, dtype=complex), np.empty((lam.size, 4), dtype=complex)
-        kernel._factors(lam, beta, ta, e1, f1)
+        kernel_eval._factors(lam, beta, ta, e1, f1)
         assert np.array_equal(ez[t], e1) and np.array_equal(fac[t], f1)

@@ -258,13 +258,13 @@ class HoldResponse:
         result (len(k), T).
         The states and input derivatives of the steps are gathered once, and offsets shared by
         every step have their exponential factors computed once (what the peak search repeats);
-        the evaluation is one compiled loop (:func:`wrdyn.timedomain.kernel.local_output`).
+        the evaluation is one compiled loop (:func:`wrdyn.timedomain.kernel_eval.local_output`).
         """
         m, modal = self.model, self._modal
         k = np.asarray(k, dtype=int).reshape(-1)
         if modal is None:
             return _by_output_at(self, k, output, points)
-        from .kernel import local_output  # numba: only on the routes that run it
+        from .kernel_eval import local_output  # numba: only on the routes that run it
         from .kernel_pass import search
 
         lam, W, Winv, beta = modal
@@ -312,9 +312,9 @@ def _key(a: np.ndarray) -> tuple[bytes, str]:
 @lru_cache(maxsize=256)
 def _scan_factors(lam: tuple, beta: tuple, taus: bytes) -> tuple[np.ndarray, np.ndarray]:
     """The factors of the peak search's scan offsets (the same for every search of a run):
-    :func:`wrdyn.timedomain.kernel.shared_factors`, cached (``lam``, ``beta`` as bytes with their
+    :func:`wrdyn.timedomain.kernel_eval.shared_factors`, cached (``lam``, ``beta`` as bytes with their
     dtypes: the compiled evaluator's own)."""
-    from .kernel import shared_factors
+    from .kernel_eval import shared_factors
 
     lam_a, beta_a = (np.frombuffer(b, dtype=np.dtype(t)) for b, t in (lam, beta))
     return shared_factors(lam_a, beta_a, np.frombuffer(taus))

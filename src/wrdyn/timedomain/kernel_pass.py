@@ -22,7 +22,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .kernel import _last, _sift_down, evaluate, local_output, zoom
+from .kernel import _last, _sift_down
+from .kernel_eval import evaluate, local_output, zoom
 
 __all__ = ["modal_states", "search", "statistics_pass"]
 
@@ -338,10 +339,10 @@ def search(
     call: ``sign *`` the output on the steps ``segs`` at the offsets ``taus`` (S, T) (``shared``:
     every step has ``taus[0]``), the best point of each step (the first of equal ones), the best
     step (the first), the ``exact`` best steps within 1e-4 of it (the largest first, the earliest
-    of equal ones, then in step order) refined by :func:`~wrdyn.timedomain.kernel.zoom` (window
+    of equal ones, then in step order) refined by :func:`~wrdyn.timedomain.kernel_eval.zoom` (window
     ``top / (T - 1)``, ``top`` (S,) each step's length [s]), and the best of all (the earliest
     step and offset of equal values). ``ez0, fac0``: the factors of the shared offsets where they
-    are computed already (:func:`~wrdyn.timedomain.kernel.shared_factors`; empty otherwise).
+    are computed already (:func:`~wrdyn.timedomain.kernel_eval.shared_factors`; empty otherwise).
     Returns ``(sign * value, step, offset [s])``."""
     S, T = taus.shape
     if shared and ez0.shape[0] == T:
