@@ -145,6 +145,13 @@ def _row(name: str, walls: list[float], cpus: list[float]) -> None:
     )
 
 
+def _child_output(code: str, env: dict, cwd) -> str:
+    """What ``python -c code`` prints, run in ``cwd`` with ``env``."""
+    return subprocess.run(
+        [sys.executable, "-c", code], check=True, capture_output=True, text=True, env=env, cwd=cwd
+    ).stdout
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=7)
@@ -159,14 +166,7 @@ def main() -> None:
     src = args.src.resolve() if args.src else None
     cwd = src.parent if src else ROOT
     env = _env(src, bytecode=not args.no_bytecode)
-    where = subprocess.run(
-        [sys.executable, "-c", "import wrdyn; print(wrdyn.__file__)"],
-        check=True,
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=cwd,
-    ).stdout.strip()
+    where = _child_output("import wrdyn; print(wrdyn.__file__)", env, cwd).strip()
     cache = "no bytecode cache" if env.get("PYTHONDONTWRITEBYTECODE") else "bytecode cache on"
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     print(f"wrdyn from {where}; {cache}; load average {_load()}; {stamp}")
@@ -176,20 +176,7 @@ def main() -> None:
         _row(f"`wrdyn {' '.join(argv)}`", *whole_command(argv, args.repeats, cwd, env))
     print(f"\n-X importtime, wrdyn {' '.join(COMMANDS['profile'])}")
     _importtime_report(import_times(COMMANDS["profile"], cwd, env), args.top)
-    runs = [
-        [
-            float(v)
-            for v in subprocess.run(
-                [sys.executable, "-c", NUMBA_CHILD],
-                check=True,
-                capture_output=True,
-                text=True,
-                env=env,
-                cwd=cwd,
-            ).stdout.split()
-        ]
-        for _ in range(args.repeats)
-    ]
+    runs = [[float(v) for v in _child_output(NUMBA_CHILD, env, cwd).split()] for _ in range(args.repeats)]
     med = [statistics.median(c) for c in zip(*runs, strict=True)]
     print(
         f"\nnumba per process (median of {args.repeats}): import {med[0]:.3f} s, target initialisation "

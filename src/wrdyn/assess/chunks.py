@@ -24,7 +24,7 @@ from ..timedomain.grid import (
 from ..timedomain.hold_wheels import wheels_grid_response
 from ..timedomain.varying_wheels import varying_wheels_response
 from .plan import RunPlan
-from .stats import Partial, SectionStats, _tails, merge_partials, tail_sizes, total_samples
+from .stats import Partial, SectionStats, _sum_squares, _tails, merge_partials, tail_sizes, total_samples
 
 __all__ = [
     "ChunkTask",
@@ -108,11 +108,6 @@ def chunk_cores(n_points: int, chunk_points: int, start: int = 0) -> list[tuple[
     return [(s, min(s + chunk_points, steps)) for s in range(start, steps, chunk_points)]
 
 
-def _extent(plan: RunPlan) -> tuple[int, int]:
-    """Grid steps of the plan's vehicle behind (rear-most wheel) and ahead of its reference point."""
-    return plan.wheel_extent
-
-
 def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, plan: RunPlan):
     """Exact response, force and filtered force over grid points ``g0..g1`` from equilibrium at ``g0``.
 
@@ -170,13 +165,6 @@ def _one_pass(values, first, n_points, g0, g1, plan: RunPlan, span, tails, x_fir
         top=st.top,
         bottom=st.bottom,
     )
-
-
-def _sum_squares(a: np.ndarray) -> float:
-    """``sum a^2`` in sample order (compiled: the one-pass route's order, one number for both)."""
-    from ..timedomain.kernel import sum_squares
-
-    return float(sum_squares(np.ascontiguousarray(a, dtype=float)))
 
 
 def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
@@ -241,7 +229,7 @@ def assess_chunk(
     s0, s1 = core
     m = plan.substeps
     g0 = s0 - plan.warmup_points
-    if g0 < _extent(plan)[0]:
+    if g0 < plan.wheel_extent[0]:
         raise ValueError(f"core {core} starts inside the lead-in of {plan.warmup_points} grid steps")
     h, x_first = plan.step_m / m, x0_m + g0 * plan.step_m
 
@@ -276,7 +264,7 @@ def force_history(section: Section, plan: RunPlan) -> tuple[np.ndarray, np.ndarr
     Positions are the reference point's (with several wheels: from the rear-most wheel's overhang
     to the front-most's before the end).
     """
-    rear, front = _extent(plan)
+    rear, front = plan.wheel_extent
     n = section.n_points
     _, _, dq, filt, _ = _response(section.values, 0, n, rear, n - 1 - front, plan)
     x = section.x0_m + rear * plan.step_m + (plan.step_m / plan.substeps) * np.arange(dq.size)
@@ -292,13 +280,13 @@ def lead_in_points(plans: Sequence[RunPlan]) -> int:
     several wheels starts with its rear-most wheel on the first grid point: its reference point
     is that wheel's overhang further on, and the warm-up counts from there.
     """
-    return max(_extent(p)[0] + p.warmup_points for p in plans)
+    return max(p.wheel_extent[0] + p.warmup_points for p in plans)
 
 
 def reference_points(n_points: int, plans: Sequence[RunPlan]) -> int:
     """Grid points the reference point runs over: up to where the front-most wheel of every plan's
     vehicle is on the section's last point (``n_points`` for one-wheel vehicles)."""
-    return n_points - max(_extent(p)[1] for p in plans)
+    return n_points - max(p.wheel_extent[1] for p in plans)
 
 
 @dataclass(frozen=True, eq=False)  # holds arrays: compared by identity

@@ -84,6 +84,13 @@ def _tails(a: np.ndarray, k_top: int, k_bottom: int) -> tuple[np.ndarray, np.nda
     return tails(np.ascontiguousarray(a, dtype=float), int(k_top), int(k_bottom))
 
 
+def _sum_squares(a: np.ndarray) -> float:
+    """``sum a^2`` in sample order (compiled: the one-pass route's order, one number for both)."""
+    from ..timedomain.kernel import sum_squares
+
+    return float(sum_squares(np.ascontiguousarray(a, dtype=float)))
+
+
 def merge_partials(parts: Sequence[Partial], plan: RunPlan) -> SectionStats:
     """Join the chunk statistics of one section (in chunk order) into its :class:`SectionStats`.
 

@@ -330,6 +330,19 @@ def _modal_of(a: bytes, b: bytes, n: int):
     return lam, W, Winv, Winv @ np.frombuffer(b)
 
 
+def equilibrium(model: StateSpace, inp) -> np.ndarray:
+    """The static equilibrium state for the input's first value (``A x = -B eta``)."""
+    return np.linalg.solve(model.A, -model.B * inp.at([0])[0, 0])
+
+
+def output_rows(model: StateSpace, which: tuple[int, ...]) -> np.ndarray:
+    """(len(which), n + 4): each output's row of ``C`` and its direct weights of the four input
+    derivatives ``(D, E, F, 0)`` (the solver's outputs at the samples)."""
+    curv = model.has_curvature_term
+    rows = [[*model.C[i], model.D[i], model.E[i], model.F[i] if curv else 0.0, 0.0] for i in which]
+    return np.array(rows, dtype=float).reshape(len(which), model.n_states + ORDER)
+
+
 def simulate_hold(
     model: StateSpace,
     dt: float,
@@ -371,14 +384,11 @@ def simulate_hold(
     if isinstance(x0, str):
         if x0 != "equilibrium":
             raise ValueError(f"x0 must be 'equilibrium' or an array, got {x0!r}")
-        x0 = np.linalg.solve(model.A, -model.B * inp.at([0])[0, 0])
+        x0 = equilibrium(model, inp)
     A, B = np.ascontiguousarray(model.A, dtype=float), np.ascontiguousarray(model.B, dtype=float)
     Phi, G, eig = _discrete(A.tobytes(), B.tobytes(), A.shape[0], float(dt))
-    curv = model.has_curvature_term
     which = tuple(range(model.C.shape[0])) if outputs is None else tuple(outputs)
-    rows = np.array(
-        [[*model.C[i], model.D[i], model.E[i], model.F[i] if curv else 0.0, 0.0] for i in which], dtype=float
-    ).reshape(len(which), model.n_states + ORDER)
+    rows = output_rows(model, which)
     sampled = _Modes(Phi, G, eig, inp, np.asarray(x0, dtype=float), rows)
     if not continuous:  # the jumps of eta', eta'' (left minus right limit) at the inner samples
         k_jump, jump1, jump2 = inp.jumps()
@@ -388,6 +398,6 @@ def simulate_hold(
         yl = yi
         if not continuous:
             yl = yi.copy()
-            yl[k_jump] += model.E[i] * jump1 + (model.F[i] * jump2 if curv else 0.0)
+            yl[k_jump] += model.E[i] * jump1 + (model.F[i] * jump2 if model.has_curvature_term else 0.0)
         y[i], y_left[i] = yi, yl
     return HoldResponse(model, float(dt), inp, y, y_left, sampled)

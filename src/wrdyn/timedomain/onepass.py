@@ -23,9 +23,9 @@ from functools import lru_cache
 import numpy as np
 
 from ..excitations.reconstruct import PolyInput
-from .hold import HoldResponse, _discrete
+from .hold import HoldResponse, _discrete, equilibrium, output_rows
 from .peaks import _margin, largest_candidates, search_both
-from .recursion import ORDER, kept_modes, modal_recursion
+from .recursion import ORDER, kept_modes, modal_recursion, modal_start
 from .statespace import StateSpace
 
 __all__ = ["PassStatistics", "one_pass_statistics"]
@@ -82,7 +82,7 @@ def _scratch(states: int) -> np.ndarray:
 @lru_cache(maxsize=256)
 def _run_form(a: bytes, b: bytes, row: bytes, n: int, dt: float, step: float, m: int, V: float):
     """What every chunk of one run plan shares: ``(ModalRecursion (its q0 unused), kernels, last
-    kernels, W^-1, modes kept, which are pairs)``, or None (no safe modal form). Cached."""
+    kernels, W^-1, modes kept)``, or None (no safe modal form). Cached."""
     _, G, eig = _discrete(a, b, n, dt)
     kept = None if eig is None else kept_modes(eig[0])
     if kept is None:
@@ -91,7 +91,7 @@ def _run_form(a: bytes, b: bytes, row: bytes, n: int, dt: float, step: float, m:
     rec = modal_recursion(G, eig, kept, np.zeros(n), rows)
     probe = PolyInput(np.zeros((1, ORDER)), step, m, V)  # the kernels depend on the run alone
     _, kern, _, last_kern = probe.kernel_form(rec.weights)
-    return rec, kern, last_kern, eig[2], kept[0], kept[1]
+    return rec, kern, last_kern, eig[2], kept
 
 
 def one_pass_statistics(
@@ -129,15 +129,12 @@ def one_pass_statistics(
     A, B = np.ascontiguousarray(model.A, dtype=float), np.ascontiguousarray(model.B, dtype=float)
     dt = inputs.step / (inputs.m * inputs.V)
     i = model.output_index(model.force_output)
-    curv = model.has_curvature_term
-    row = np.array([[*model.C[i], model.D[i], model.E[i], model.F[i] if curv else 0.0, 0.0]], dtype=float)
+    row = output_rows(model, (i,))
     form = _run_form(A.tobytes(), B.tobytes(), row.tobytes(), A.shape[0], dt, inputs.step, inputs.m, inputs.V)
     if form is None:
         return None
-    rec, kern, last_kern, Winv, keep, upper = form
-    x0 = np.linalg.solve(model.A, -model.B * inputs.at([0])[0, 0])  # as simulate_hold
-    q0 = (Winv @ np.asarray(x0, dtype=float))[keep]  # as modal_recursion
-    q0 = np.where(upper, q0, q0.real + 0j)
+    rec, kern, last_kern, Winv, kept = form
+    q0 = modal_start(Winv, kept, np.asarray(equilibrium(model, inputs), dtype=float))
     form = (inputs.coef, kern, inputs.coef[-1].copy(), last_kern)
     c0, c1, end = span
     n = inputs.n

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["ORDER", "ModalRecursion", "kept_modes", "modal_recursion"]
+__all__ = ["ORDER", "ModalRecursion", "kept_modes", "modal_recursion", "modal_start"]
 
 ORDER = 4  # the input derivatives: eta, eta', eta'', eta'''
 
@@ -52,12 +52,19 @@ def modal_recursion(G: np.ndarray, eig, kept, x0: np.ndarray, rows: np.ndarray) 
     keep, upper = kept
     Wk = W[:, keep] * np.where(upper, 2.0, 1.0)[None, :]
     gm = (Winv @ G)[keep]  # modal input weights of the four derivatives
-    q0 = (Winv @ x0)[keep]
     lam_k = np.where(upper, lam[keep], lam[keep].real + 0j)
-    q0 = np.where(upper, q0, q0.real + 0j)
+    q0 = modal_start(Winv, kept, x0)
     n = G.shape[0]
     weights = np.empty((2 * keep.size + rows.shape[0], ORDER))
     weights[0 : 2 * keep.size : 2] = gm.real  # rows 2i, 2i+1: mode i's input, real and imaginary
     weights[1 : 2 * keep.size : 2] = np.where(upper[:, None], gm.imag, 0.0)
     weights[2 * keep.size :] = rows[:, n:]
     return ModalRecursion(Wk, weights, lam_k, q0, rows[:, :n] @ Wk)
+
+
+def modal_start(Winv: np.ndarray, kept, x0: np.ndarray) -> np.ndarray:
+    """The modal states of ``x0`` [state units] for the modes ``kept`` (:func:`kept_modes`):
+    ``(W^-1 x0)`` of each, a real mode's imaginary part dropped (:class:`ModalRecursion`'s q0)."""
+    keep, upper = kept
+    q0 = (Winv @ x0)[keep]
+    return np.where(upper, q0, q0.real + 0j)
