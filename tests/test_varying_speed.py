@@ -206,7 +206,7 @@ def test_several_wheels_off_the_grid_and_a_varying_speed_are_refused(tmp_path, c
 
 def test_linear_recursion_is_the_sequential_loop():
     rng = np.random.default_rng(4)
-    K = 5000  # three levels of blocks
+    K = 5000
     a = np.exp((-0.05 + 0.7j) * rng.uniform(0.2, 1.0, K))
     u = rng.normal(size=K) + 1j * rng.normal(size=K)
     want = np.empty(K + 1, dtype=complex)
@@ -215,7 +215,7 @@ def test_linear_recursion_is_the_sequential_loop():
         s = a[k] * s + u[k]
         want[k + 1] = s
     got = linear_recursion(a, u, want[0])
-    assert np.max(np.abs(got - want)) <= 1e-13 * np.max(np.abs(want))
+    assert np.array_equal(got, want)  # one compiled pass in sample order: the same operations
 
 
 @pytest.mark.parametrize(

@@ -8,7 +8,7 @@ Grid step ``j`` runs at ``V_j`` (``dt_j = h / (m V_j)``, ``m`` substeps). In the
 (``beta = W^-1 B``, ``s_kr`` the r-th spatial derivative of the reconstruction at sample ``k``:
 ``d^r eta / dt^r = V^r s_r``), the step of :mod:`wrdyn.timedomain.hold` at that step's ``dt``.
 Poles and input kernels are built once per distinct ``dt`` and gathered per step; the
-first-order recursion is solved by :func:`linear_recursion` (blocks, no division). The 20 Hz
+first-order recursion is solved by :func:`linear_recursion` (one compiled pass). The 20 Hz
 low-pass is the same: the bilinear rule at each step's ``dt`` on the analog prototype (scaled by
 its prewarped cut-off) is diagonal in the prototype's modes, so it is one more such recursion.
 Numbers: the run-by-run route of :func:`wrdyn.timedomain.runs.runs_grid_response` to rounding
@@ -30,45 +30,23 @@ from .statespace import StateSpace
 
 __all__ = ["VaryingResponse", "linear_recursion", "varying_lowpass", "varying_response"]
 
-_BLOCK = 32  # steps per block of linear_recursion (a sequential pass over the block offsets)
-
 
 def linear_recursion(a: np.ndarray, u: np.ndarray, x0: complex) -> np.ndarray:
     """``x_{k+1} = a_k x_k + u_k`` for ``k = 0 .. K-1``: shape (K + 1,), ``x_0 = x0``.
 
-    Blocks of :data:`_BLOCK` steps are run side by side from zero (the local solution and the
-    block's cumulative product of ``a``); the block starts then obey the same recursion, solved
-    the same way, and each block adds its start times its cumulative product. Only products of
-    the ``a`` (``|a| < 1`` for a stable system), no division by a cumulative product, so the
-    rounding stays at a few ulps.
+    One compiled pass in sample order (:func:`wrdyn.timedomain.kernel_varying.first_order_pass`): one
+    multiply-add per sample, the rounding of the sequential loop. The result is complex unless
+    ``a``, ``u`` and ``x0`` are all real.
     """
-    K = u.size
-    out = np.empty(K + 1, dtype=np.result_type(a, u, x0))
-    out[0] = x0
-    if K <= _BLOCK:
-        s = out[0]
-        for k in range(K):
-            s = a[k] * s + u[k]
-            out[k + 1] = s
-        return out
-    nb, L = -(-K // _BLOCK), _BLOCK
-    pad = nb * L - K
-    if pad:
-        a = np.concatenate((a, np.ones(pad, dtype=a.dtype)))
-        u = np.concatenate((u, np.zeros(pad, dtype=u.dtype)))
-    # offsets in the block first: each pass of the sequential loop reads one contiguous row
-    cum = np.ascontiguousarray(a.reshape(nb, L).T)
-    loc = np.ascontiguousarray(u.reshape(nb, L).T, dtype=out.dtype)
-    tmp = np.empty(nb, dtype=out.dtype)
-    for j in range(1, L):
-        np.multiply(cum[j], loc[j - 1], out=tmp)  # the local solution from zero at the block start
-        loc[j] += tmp
-        cum[j] *= cum[j - 1]  # the block's cumulative product of a
-    starts = linear_recursion(cum[-1], loc[-1], out[0])  # the state at each block start
-    cum *= starts[None, :-1]
-    loc += cum
-    out[1:] = loc.T.reshape(-1)[:K]
-    return out
+    from .kernel_varying import first_order_pass  # numba: only on the routes that run it
+
+    dtype = np.result_type(a, u, x0)
+    a = np.ascontiguousarray(a, dtype=np.complex128)
+    u = np.ascontiguousarray(u, dtype=np.complex128).reshape(-1)
+    if a.shape != u.shape:
+        raise ValueError(f"a and u must have the same length, got {a.shape} and {u.shape}")
+    out = first_order_pass(a, u, complex(x0))
+    return out if np.issubdtype(dtype, np.complexfloating) else out.real.copy()
 
 
 class _SteppedInput:
@@ -175,6 +153,8 @@ def varying_response(
     ``shift`` > 0: the input is read ``shift`` computation steps further on (``coef`` (S + 1, 4);
     :class:`_SteppedInput`): a wheel whose knots fall on computation steps inside the grid steps.
     """
+    from .kernel_varying import mode_passes  # numba: only on the routes that run it
+
     A, B = np.ascontiguousarray(ss.A, dtype=float), np.ascontiguousarray(ss.B, dtype=float)
     modal = _modal_of(A.tobytes(), B.tobytes(), A.shape[0])
     kept = None if modal is None else _kept_modes(modal[0])
@@ -187,20 +167,16 @@ def varying_response(
     z = dts[:, None] * lam[None, keep]  # (distinct dt, modes)
     phis = _phi(z)
     kern = np.stack([dts[:, None] * (h / m) ** r * phis[r] * beta[keep] for r in range(ORDER)])
-    kern = kern[:, inv]  # (4, S, modes): the input kernel of every grid step
+    kern = np.ascontiguousarray(kern, dtype=complex)  # (4, distinct dt, modes)
     s = _spatial_samples(coef, h, m)  # (4, S, m)
     first = coef[0, 0]
     if shift:  # every computation step still inside one polynomial: the substeps from `shift` on
         s = s.reshape(ORDER, -1)[:, shift : shift + speeds.size * m].reshape(ORDER, speeds.size, m)
         first = s[0, 0, 0]
-    poles = np.exp(z)[inv]
     x0 = Winv @ np.linalg.solve(A, -B * first)
-    q = np.empty((keep.size, s.shape[1] * m + 1), dtype=complex)
-    for c, i in enumerate(keep):  # one time-varying first-order recursion per mode kept
-        u = np.empty(s.shape[1:], dtype=complex)
-        u.real = sum(s[r] * kern[r, :, c].real[:, None] for r in range(ORDER))
-        u.imag = sum(s[r] * kern[r, :, c].imag[:, None] for r in range(ORDER))
-        q[c] = linear_recursion(np.repeat(poles[:, c], m), u.reshape(-1), x0[i])
+    # one time-varying first-order recursion per mode kept, the kernels gathered per grid step
+    s = np.ascontiguousarray(s, dtype=float)
+    q = mode_passes(s, kern, inv.astype(np.int64), np.exp(z), np.ascontiguousarray(x0[keep], dtype=complex))
     inp = _SteppedInput(coef, h, m, speeds, shift)
     Wk = W[:, keep] * weight[None, :]
     y, y_left = _outputs(ss, q, Wk, inp, s, outputs)
@@ -211,34 +187,38 @@ def varying_response(
 def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
     """The outputs at the samples, right and left limits (the speed and the linear
     reconstruction's slope jump at grid points)."""
+    from .kernel_varying import output_pass  # numba: only on the routes that run it
+
     S, m = s.shape[1], inp.m
-    V = np.repeat(inp.V, m)
     last, V_last = inp.spatial([inp.n - 1])
-    sd = np.concatenate((s.reshape(ORDER, -1), last), axis=1)  # (4, N) spatial, right limits
-    Vs = np.append(V, V_last)
-    grid, Vl, left = _left_limits(inp, sd, m * np.arange(1, S))
+    g = np.arange(1, S)
+    grid, Vl, left = _left_limits(inp, s[:, g, 0], m * g)  # s[:, g, 0]: the inner grid points
+    s_grid, V_grid = s[:, grid // m, grid % m], inp.V[grid // m]  # the right limits where it jumps
     curv = ss.has_curvature_term
+    V = np.ascontiguousarray(inp.V, dtype=float)
     y, y_left = {}, {}
     for i in range(ss.C.shape[0]) if outputs is None else outputs:
-        yi = ((ss.C[i] @ Wk) @ q).real + ss.D[i] * sd[0] + ss.E[i] * Vs * sd[1]
-        if curv:
-            yi = yi + ss.F[i] * Vs * Vs * sd[2]
+        cw = np.ascontiguousarray(ss.C[i] @ Wk, dtype=complex)
+        F = float(ss.F[i]) if curv else 0.0
+        args = (float(ss.D[i]), float(ss.E[i]), F, bool(curv))
+        yi = output_pass(cw, q, s, np.ascontiguousarray(last[:, 0], dtype=float), V, float(V_last[0]), *args)
         yl = yi.copy()
-        jump = ss.E[i] * (Vl * left[0] - Vs[grid] * sd[1, grid])
+        jump = ss.E[i] * (Vl * left[0] - V_grid * s_grid[1])
         if curv:
-            jump = jump + ss.F[i] * (Vl * Vl * left[1] - Vs[grid] ** 2 * sd[2, grid])
+            jump = jump + ss.F[i] * (Vl * Vl * left[1] - V_grid**2 * s_grid[2])
         yl[grid] += jump
         y[i], y_left[i] = yi, yl
     return y, y_left
 
 
-def _left_limits(inp: _SteppedInput, sd: np.ndarray, grid: np.ndarray):
+def _left_limits(inp: _SteppedInput, s_grid: np.ndarray, grid: np.ndarray):
     """``(samples, speeds [m/s], (s1, s2) [m/m^r])``: where the input jumps, and its left limits.
 
-    The speed changes at the inner grid points ``grid`` of the reference point. Without a shift
-    the polynomial changes there too: the left limit is the previous one at its end. With a
-    shift the input is smooth there (only the speed jumps), and its polynomials change at the
-    samples ``m g - shift`` (one speed on both sides).
+    The speed changes at the inner grid points ``grid`` of the reference point (``s_grid``: the
+    spatial derivatives there, right limits). Without a shift the polynomial changes there too:
+    the left limit is the previous one at its end. With a shift the input is smooth there (only
+    the speed jumps), and its polynomials change at the samples ``m g - shift`` (one speed on
+    both sides).
     """
     hs = inp.step
 
@@ -253,7 +233,7 @@ def _left_limits(inp: _SteppedInput, sd: np.ndarray, grid: np.ndarray):
     V_knots = inp.V[knots // inp.m]
     samples = np.concatenate((grid, knots))
     speeds = np.concatenate((inp.V[:-1], V_knots))
-    return samples, speeds, np.concatenate((sd[1:3, grid], end_of(inp.coef[:-1])), axis=1)
+    return samples, speeds, np.concatenate((s_grid[1:3], end_of(inp.coef[:-1])), axis=1)
 
 
 def varying_lowpass(
@@ -264,6 +244,8 @@ def varying_lowpass(
     prewarped at that step (:func:`scipy.signal.butter` at ``fs = 1/dt``), the analog state carried
     in time scaled by the cut-off, from the steady state of ``u[0]``. ``u_end[k]`` is the value
     at the end of step ``k`` (default ``u[k + 1]``; the left limit where the input jumps)."""
+    from .kernel_varying import filter_passes  # numba: only on the routes that run it
+
     An, Bn, cn = _prototype()
     lam, V = np.linalg.eig(An)
     Vinv = np.linalg.inv(V)
@@ -275,8 +257,7 @@ def varying_lowpass(
     mu, nu = (1.0 + aw * lam[None, keep]) / den, aw * bn[None, :] / den
     xi0 = Vinv @ np.linalg.solve(An, -Bn * u[0])
     total = u[:-1] + (u[1:] if u_end is None else u_end)
-    y = np.zeros(u.size)
-    for c, i in enumerate(keep):  # one recursion per pole kept (a pair adds 2 Re)
-        xi = linear_recursion(mu[index, c], nu[index, c] * total, xi0[i])
-        y += (cm[c] * xi).real
-    return y
+    # one recursion per pole kept (a pair adds 2 Re), the factors gathered per step
+    mu, nu, xi0k, cm = (np.ascontiguousarray(a, dtype=complex) for a in (mu, nu, xi0[keep], cm))
+    index = np.asarray(index, dtype=np.int64)
+    return filter_passes(mu, nu, index, np.ascontiguousarray(total, dtype=float), xi0k, cm)
