@@ -296,9 +296,10 @@ def test_derivatives_at_are_the_numpy_expressions():
 @pytest.mark.parametrize("dtype", [complex, float])
 def test_factors_in_lockstep_are_the_one_point_factors(dtype):
     """The evaluator's factors four at a time (the series in lockstep) are those of one point at
-    a time, bit for bit: small and large ``lam ta`` (the series and expm1 branches), real modes."""
-    lam = np.array([-40.0 + 220.0j, -3.0 + 0.5j, -900.0])
-    beta = np.array([0.3 - 0.1j, 2.0 + 1.0j, -0.7])
+    a time, bit for bit: small and large ``lam ta`` (the series and expm1 branches), real modes,
+    conjugate pairs (whose second mode takes the first's factors conjugated)."""
+    lam = np.array([-40.0 + 220.0j, -40.0 - 220.0j, -3.0 + 0.5j, -900.0, -7.0 + 310.0j, -7.0 - 310.0j])
+    beta = np.array([0.3 - 0.1j, 0.3 + 0.1j, 2.0 + 1.0j, -0.7, 1e-3 + 4e-4j, 2e-3 - 1e-4j])
     if dtype is float:  # real modes (np.linalg.eig gives a real array then)
         lam, beta = lam.real.copy(), beta.real.copy()
     taus = np.concatenate((np.linspace(0.0, 2.5e-3, 33), RNG.uniform(0.0, 5e-3, size=18)))

@@ -69,44 +69,64 @@ def _series4(z0, z1, z2, z3, series):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _put(lam_i, beta_i, ta, p1, p2, p3, p4, ez, fac, t, i):  # pragma: no cover - compiled
-    """Point ``t``'s factors of mode ``i`` from its phis, as :func:`_factors` computes them."""
-    ez[t, i] = np.exp(lam_i * ta)
-    p = (p1, p2, p3, p4)
-    for j in range(4):
-        fac[t, i, j] = math.pow(ta, j + 1.0) * p[j] * beta_i
+def _conjugate_of_previous(lam, i):  # pragma: no cover - compiled
+    """Mode ``i`` is the complex conjugate of mode ``i - 1`` (a pair of ``np.linalg.eig``)."""
+    return i > 0 and lam[i].imag != 0.0 and lam[i].real == lam[i - 1].real and lam[i].imag == -lam[i - 1].imag
 
 
 @njit(cache=True)
 def _factors_row(lam, beta, taus, ez, fac):  # pragma: no cover - compiled
     """:func:`_factors` of every offset ``taus`` (T,) into ``ez`` (T, K), ``fac`` (T, K, 4): the
-    same numbers, the series of four small ``lam ta`` evaluated in lockstep (:func:`_series4`)."""
+    same numbers, the series of four small ``lam ta`` evaluated in lockstep (:func:`_series4`).
+
+    The second mode of a conjugate pair takes the conjugates of the first's ``exp`` and phis:
+    every operation on them (products, sums, the division, ``exp``, ``sin``, ``cos``) gives the
+    conjugate of its result on the conjugates, exactly, so these are the numbers it would compute.
+    The powers of each offset are computed once for all modes."""
     T = taus.size
     T4 = T - T % 4
+    ph = np.empty((T, 4), dtype=np.complex128)  # the phis of the current mode at every offset
+    pw = np.empty((T, 4))
+    for t in range(T):
+        ta = taus[t]
+        pw[t, 0], pw[t, 1] = math.pow(ta, 1.0), math.pow(ta, 2.0)
+        pw[t, 2], pw[t, 3] = math.pow(ta, 3.0), math.pow(ta, 4.0)
     for i in range(lam.size):
-        t = 0
-        while t < T4:
-            z0, z1, z2, z3 = (
-                lam[i] * taus[t],
-                lam[i] * taus[t + 1],
-                lam[i] * taus[t + 2],
-                lam[i] * taus[t + 3],
-            )
-            if abs(z0) < 1.0 and abs(z1) < 1.0 and abs(z2) < 1.0 and abs(z3) < 1.0:
-                q = _series4(z0, z1, z2, z3, _SERIES)
-                zs = (z0, z1, z2, z3)
-                for u in range(4):
-                    z, p4 = zs[u], q[u]
-                    p3 = 1.0 / 6.0 + z * p4  # as _phis from its series on
-                    p2 = 0.5 + z * p3
-                    _put(lam[i], beta[i], taus[t + u], 1.0 + z * p2, p2, p3, p4, ez, fac, t + u, i)
-            else:
-                for u in range(4):
-                    p = _phis(lam[i] * taus[t + u], _SERIES)
-                    _put(lam[i], beta[i], taus[t + u], p[0], p[1], p[2], p[3], ez, fac, t + u, i)
-            t += 4
-    for t in range(T4, T):  # the last few one by one
-        _factors(lam, beta, taus[t], ez[t], fac[t])
+        if _conjugate_of_previous(lam, i):
+            for t in range(T):
+                ez[t, i] = np.conj(ez[t, i - 1])
+                for j in range(4):
+                    ph[t, j] = np.conj(ph[t, j])
+        else:
+            t = 0
+            while t < T4:
+                z0, z1, z2, z3 = (
+                    lam[i] * taus[t],
+                    lam[i] * taus[t + 1],
+                    lam[i] * taus[t + 2],
+                    lam[i] * taus[t + 3],
+                )
+                if abs(z0) < 1.0 and abs(z1) < 1.0 and abs(z2) < 1.0 and abs(z3) < 1.0:
+                    q = _series4(z0, z1, z2, z3, _SERIES)
+                    zs = (z0, z1, z2, z3)
+                    for u in range(4):
+                        z, p4 = zs[u], q[u]
+                        p3 = 1.0 / 6.0 + z * p4  # as _phis from its series on
+                        p2 = 0.5 + z * p3
+                        ph[t + u, 0], ph[t + u, 1], ph[t + u, 2], ph[t + u, 3] = 1.0 + z * p2, p2, p3, p4
+                else:
+                    for u in range(4):
+                        p = _phis(lam[i] * taus[t + u], _SERIES)
+                        ph[t + u, 0], ph[t + u, 1], ph[t + u, 2], ph[t + u, 3] = p[0], p[1], p[2], p[3]
+                t += 4
+            for t in range(T4, T):  # the last few one by one
+                p = _phis(lam[i] * taus[t], _SERIES)
+                ph[t, 0], ph[t, 1], ph[t, 2], ph[t, 3] = p[0], p[1], p[2], p[3]
+            for t in range(T):
+                ez[t, i] = np.exp(lam[i] * taus[t])
+        for t in range(T):  # as _factors: the power, the phi, then beta
+            for j in range(4):
+                fac[t, i, j] = pw[t, j] * ph[t, j] * beta[i]
 
 
 @njit(cache=True)
