@@ -191,9 +191,11 @@ def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
 
     S, m = s.shape[1], inp.m
     last, V_last = inp.spatial([inp.n - 1])
-    g = np.arange(1, S)
-    grid, Vl, left = _left_limits(inp, s[:, g, 0], m * g)  # s[:, g, 0]: the inner grid points
-    s_grid, V_grid = s[:, grid // m, grid % m], inp.V[grid // m]  # the right limits where it jumps
+    inner = s[1:3, 1:, 0]  # the slope and curvature at the inner grid points, right limits (a view)
+    grid, Vl, left = _left_limits(inp, inner, m * np.arange(1, S))
+    # the right limits where the input jumps: at the grid points, and (a shift) at the knots too
+    s_grid = inner if not inp.shift else np.ascontiguousarray(s[1:3]).reshape(2, -1)[:, grid]
+    V_grid = inp.V[grid // m]
     curv = ss.has_curvature_term
     V = np.ascontiguousarray(inp.V, dtype=float)
     y, y_left = {}, {}
@@ -203,9 +205,9 @@ def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
         args = (float(ss.D[i]), float(ss.E[i]), F, bool(curv))
         yi = output_pass(cw, q, s, np.ascontiguousarray(last[:, 0], dtype=float), V, float(V_last[0]), *args)
         yl = yi.copy()
-        jump = ss.E[i] * (Vl * left[0] - V_grid * s_grid[1])
+        jump = ss.E[i] * (Vl * left[0] - V_grid * s_grid[0])
         if curv:
-            jump = jump + ss.F[i] * (Vl * Vl * left[1] - V_grid**2 * s_grid[2])
+            jump = jump + ss.F[i] * (Vl * Vl * left[1] - V_grid**2 * s_grid[1])
         yl[grid] += jump
         y[i], y_left[i] = yi, yl
     return y, y_left
@@ -215,10 +217,10 @@ def _left_limits(inp: _SteppedInput, s_grid: np.ndarray, grid: np.ndarray):
     """``(samples, speeds [m/s], (s1, s2) [m/m^r])``: where the input jumps, and its left limits.
 
     The speed changes at the inner grid points ``grid`` of the reference point (``s_grid``: the
-    spatial derivatives there, right limits). Without a shift the polynomial changes there too:
-    the left limit is the previous one at its end. With a shift the input is smooth there (only
-    the speed jumps), and its polynomials change at the samples ``m g - shift`` (one speed on
-    both sides).
+    spatial slope and curvature there, right limits, (2, len(grid))). Without a shift the
+    polynomial changes there too: the left limit is the previous one at its end. With a shift the
+    input is smooth there (only the speed jumps), and its polynomials change at the samples
+    ``m g - shift`` (one speed on both sides).
     """
     hs = inp.step
 
@@ -233,7 +235,7 @@ def _left_limits(inp: _SteppedInput, s_grid: np.ndarray, grid: np.ndarray):
     V_knots = inp.V[knots // inp.m]
     samples = np.concatenate((grid, knots))
     speeds = np.concatenate((inp.V[:-1], V_knots))
-    return samples, speeds, np.concatenate((s_grid[1:3], end_of(inp.coef[:-1])), axis=1)
+    return samples, speeds, np.concatenate((s_grid, end_of(inp.coef[:-1])), axis=1)
 
 
 def varying_lowpass(
