@@ -149,6 +149,28 @@ def test_a_file_task_is_small_and_pins_blas_to_one_thread(tmp_path):
         assert pools and all(pool["num_threads"] == 1 for pool in pools)  # numpy's BLAS at least
 
 
+def test_the_pin_finds_the_libraries_again_after_an_import(monkeypatch):
+    # the libraries are found once (~1.5 ms, more than a 1 km file's statistics) and found again
+    # whenever a module was imported since (a BLAS library is loaded only with one)
+    import sys
+    import types
+
+    from threadpoolctl import threadpool_info
+
+    from wrdyn.assess import run
+
+    with run.one_thread():
+        pass
+    first = run._CONTROLLER["controller"]
+    with run.one_thread():
+        assert all(pool["num_threads"] == 1 for pool in threadpool_info())
+    assert run._CONTROLLER["controller"] is first
+    monkeypatch.setitem(sys.modules, "_wrdyn_test_new_module", types.ModuleType("_wrdyn_test_new_module"))
+    with run.one_thread():
+        assert all(pool["num_threads"] == 1 for pool in threadpool_info())
+    assert run._CONTROLLER["controller"] is not first
+
+
 def test_progress_shows_km_rate_and_eta(tmp_path, capsys):
     files = _files(tmp_path, n=2)
     assert main(["assess", *files, "--speed-kmh", "100"]) == 0

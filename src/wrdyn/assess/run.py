@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import os
+import sys
 import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -41,6 +42,21 @@ _PIN_LOCK = threading.Lock()
 _PIN = {"depth": 0, "limiter": None}
 
 
+_CONTROLLER: dict = {"modules": -1, "controller": None}
+
+
+def _thread_pools():
+    """threadpoolctl's controller of the BLAS/OpenMP libraries loaded, kept while no module has
+    been imported since it was made (a library is loaded only with a module's import): finding
+    the libraries costs ~1.5 ms, more than a 1 km file's statistics, and every file task pins."""
+    from threadpoolctl import ThreadpoolController
+
+    if _CONTROLLER["modules"] != len(sys.modules):
+        _CONTROLLER["controller"] = ThreadpoolController()
+        _CONTROLLER["modules"] = len(sys.modules)
+    return _CONTROLLER["controller"]
+
+
 @contextlib.contextmanager
 def one_thread():
     """BLAS/OpenMP limited to one thread inside the block (threadpoolctl), here and on workers.
@@ -49,13 +65,13 @@ def one_thread():
     the first task in sets it, the last one out restores the previous limits.
     """
     try:
-        from threadpoolctl import threadpool_limits
+        import threadpoolctl  # noqa: F401
     except ImportError:  # pragma: no cover - a runtime dependency; kept usable without it
         yield
         return
     with _PIN_LOCK:
         if _PIN["depth"] == 0:
-            _PIN["limiter"] = threadpool_limits(limits=1)
+            _PIN["limiter"] = _thread_pools().limit(limits=1)
         _PIN["depth"] += 1
     try:
         yield
