@@ -19,6 +19,7 @@ km-case (one km for one vehicle at one speed; CPU time because the machine is sh
 projection for 100 000 km x 9 vehicle-speed cases on this machine's cores (``os.cpu_count()``),
 assuming the cases spread evenly over the cores.
     python scripts/bench_assess.py --parse-only       # parse ms/km of the recording reader
+    python scripts/bench_assess.py --files 200        # the whole per-file path, 200 files of 1 km
 
 The parse figures time the whole reader path a user runs (``read_sections``: the file read by
 pyarrow, the columns and units found, the checks, the resampling) on a 50 km recording at 0.25 m
@@ -232,6 +233,46 @@ def parse_figures(km: float, step: float, repeat: int = 9) -> dict:
     return out
 
 
+def files_figures(n: int, km: float, step: float, speeds: list[float], repeat: int) -> dict:
+    """The whole per-file path of ``wrdyn assess`` in this process (the command line's ``main``:
+    reading, planning, the statistics of 3 speeds, the rows, the table written) over ``n`` files
+    of ``km`` each (the plain spelling, seeded random values), best of ``repeat`` passes over all
+    of them after a warm-up on three: CPU ms per file and per km-case, and the reader alone
+    (``read_sections`` of every file) per file. Shows the fixed cost of a file, which the
+    ``--compute`` figures (one long section) do not."""
+    import contextlib
+    import io
+    import tempfile
+
+    from wrdyn.assess import read_sections
+    from wrdyn.cli import main as cli_main
+
+    text = _recording_texts(km, step)["plain"]
+    out = {"files": n, "file_km": km, "files_speeds_kmh": speeds, "load_average_1min": os.getloadavg()[0]}
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        for i in range(n):
+            paths.append(os.path.join(tmp, f"f{i:05d}.csv"))
+            with open(paths[-1], "w") as fh:
+                fh.write(text)
+        table = os.path.join(tmp, "table.csv")
+        argv = ["--speed-kmh", ",".join(f"{v:g}" for v in speeds), "--quiet", "--out", table]
+
+        def run(files) -> None:
+            with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+                if cli_main(["assess", *files, *argv]) != 0:
+                    raise RuntimeError("wrdyn assess failed on the benchmark's files")
+
+        run(paths[:3])
+        wall, cpu = _best(lambda: run(paths), repeat)
+        _, read_cpu = _best(lambda: [read_sections(p) for p in paths], repeat)
+    out["files_cpu_ms_per_file"] = 1e3 * cpu / n
+    out["files_ms_per_file"] = 1e3 * wall / n
+    out["files_cpu_ms_per_km_case"] = 1e3 * cpu / (n * km * len(speeds))
+    out["files_reader_cpu_ms_per_file"] = 1e3 * read_cpu / n
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--km", type=float, default=2000.0, help="network length [km] (2000)")
@@ -248,8 +289,13 @@ def main() -> None:
     ap.add_argument("--parse-km", type=float, default=50.0, help="length of the parse benchmark [km] (50)")
     ap.add_argument("--parse-only", action="store_true", help="only the parse figures")
     ap.add_argument("--parse-repeat", type=int, default=9, help="runs of each parse, best taken (9)")
+    ap.add_argument("--files", type=int, default=0, help="N: the per-file path over N files (0: off)")
+    ap.add_argument("--file-km", type=float, default=1.0, help="length of each --files file [km] (1)")
     args = ap.parse_args()
     speeds = [float(v) for v in args.speeds_kmh.split(",")]
+    if args.files:
+        print(json.dumps(files_figures(args.files, args.file_km, 0.25, speeds, args.repeat), indent=1))
+        return
     if args.compute:
         out = compute_figures(args.compute_km, args.step_m, speeds, args.repeat, args.chunk_m)
         print(json.dumps(out, indent=1))
