@@ -285,8 +285,11 @@ class HoldResponse:
             offsets (``shared``: all ``taus[0]``), ``top`` the steps' lengths [s]. Returns
             ``(value, step, offset [s])``."""
             ks = k[part].astype(np.int64)
-            taus = np.ascontiguousarray(np.broadcast_to(np.asarray(taus, dtype=float), (ks.size, points)))
-            top = np.ascontiguousarray(np.broadcast_to(np.asarray(top, dtype=float).reshape(-1), (ks.size,)))
+            grid = np.empty((ks.size, points))  # (filled: cheaper than broadcast_to and a copy)
+            grid[...] = taus
+            top = np.asarray(top, dtype=float).reshape(-1)
+            top = np.full(ks.size, top[0]) if top.size == 1 else np.ascontiguousarray(top)
+            taus = grid
             ez0, fac0 = _scan_factors(_key(lam), _key(beta), taus[0].tobytes()) if shared else _NO_FACTORS
             args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT, ez0, fac0)
             x_part, d_part = np.ascontiguousarray(xk[part]), np.ascontiguousarray(d[:, part])

@@ -93,7 +93,11 @@ def extreme(
 def candidate_steps(k: np.ndarray, c0: int, c1: int) -> np.ndarray:
     """The steps the search scans for the candidate samples ``k``: each candidate's two steps
     (before and after it) within ``c0 .. c1 - 1``, in order."""
-    return np.unique(np.clip(np.concatenate((k - 1, k)), c0, max(c0, c1 - 1)))
+    lo, hi = c0, max(c0, c1 - 1)
+    if k.size <= MAX_CANDIDATES:  # a few (the usual case): in Python, numpy's calls cost more
+        steps = {min(max(int(j) + d, lo), hi) for j in k.tolist() for d in (-1, 0)}
+        return np.array(sorted(steps), dtype=np.int64)
+    return np.unique(np.clip(np.concatenate((k - 1, k)), lo, hi))
 
 
 def search_both(
