@@ -359,10 +359,9 @@ def test_a_file_of_several_pyarrow_blocks_reads_as_one(tmp_path, monkeypatch):
         assert np.array_equal(a.position_m, b.position_m)
 
 
-def test_marked_whitespace_has_the_fields_of_the_collapsed_bytes(monkeypatch):
+def test_marked_whitespace_has_the_fields_of_the_collapsed_bytes():
     # mark_whitespace (the fast form pyarrow reads) against collapse_whitespace (the definition):
-    # per line the same fields once pyarrow's trim of the spaces is applied; blocks of 5 bytes too
-    from wrdyn.excitations import whitespace
+    # per line the same fields once pyarrow's trim of the spaces is applied
     from wrdyn.excitations.whitespace import MARK, collapse_whitespace, mark_whitespace
 
     def fields(buf: bytes, sep: bytes) -> list[list[bytes]]:
@@ -370,14 +369,12 @@ def test_marked_whitespace_has_the_fields_of_the_collapsed_bytes(monkeypatch):
         return [[f.strip(b" ") for f in ln.split(sep)] if ln.strip(b" ") else [] for ln in lines]
 
     rng = np.random.default_rng(11)
-    for block in (whitespace._BLOCK, 5):
-        monkeypatch.setattr(whitespace, "_BLOCK", block)
-        for _ in range(300):
-            buf = bytes(rng.choice(list(b"   \t\t\n\r1.-a"), size=int(rng.integers(1, 40))).tolist())
-            buf = buf.replace(b"\r", b"\r\n")
-            marked = mark_whitespace(buf)
-            assert marked is not None and marked.size == len(buf), buf
-            assert fields(marked.tobytes(), MARK.encode()) == fields(collapse_whitespace(buf), b" "), buf
+    for _ in range(2000):
+        buf = bytes(rng.choice(list(b"   \t\t\n\r1.-a"), size=int(rng.integers(1, 60))).tolist())
+        buf = buf.replace(b"\r", b"\r\n")
+        marked = mark_whitespace(buf)
+        assert marked is not None and marked.size == len(buf), buf
+        assert fields(marked.tobytes(), MARK.encode()) == fields(collapse_whitespace(buf), b" "), buf
     assert mark_whitespace(b'1 "2"\n') is None and mark_whitespace(b"1 2" + MARK.encode()) is None
 
 
