@@ -300,8 +300,8 @@ def main() -> None:
         out = compute_figures(args.compute_km, args.step_m, speeds, args.repeat, args.chunk_m)
         print(json.dumps(out, indent=1))
         return
-    parsed = parse_figures(args.parse_km, 0.25, args.parse_repeat)
     if args.parse_only:
+        parsed = parse_figures(args.parse_km, 0.25, args.parse_repeat)
         print(
             json.dumps(parsed, indent=1)
             if args.json
@@ -333,6 +333,9 @@ def main() -> None:
         wall = time.perf_counter() - t0
         peak = sched.worker_peak_memory()
         name, workers = sched.name, sched.n_workers
+    # after the network: local workers may be forked from this process, and their resident sets
+    # would count what the parse figures load here (numba, the 50 km texts)
+    parsed = parse_figures(args.parse_km, 0.25, args.parse_repeat)
     out = {
         "network_km": args.km,
         "sections": n_sections,
