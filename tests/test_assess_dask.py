@@ -171,6 +171,20 @@ def test_the_pin_finds_the_libraries_again_after_an_import(monkeypatch):
     assert run._CONTROLLER["controller"] is not first
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="VmHWM is Linux's")
+def test_a_spawned_workers_peak_memory_is_its_own():
+    # ru_maxrss keeps the high-water mark across the fork and exec that spawn a process: a worker
+    # started while the driver holds 400 MB would report them; VmHWM is the worker's own
+    import multiprocessing
+
+    from wrdyn.assess.scheduler import _peak_rss_bytes
+
+    held = np.ones(50_000_000)  # 400 MB resident here while the child starts
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        child = pool.apply(_peak_rss_bytes)
+    assert held[-1] == 1.0 and child < 300 * 2**20 < _peak_rss_bytes()
+
+
 def test_progress_shows_km_rate_and_eta(tmp_path, capsys):
     files = _files(tmp_path, n=2)
     assert main(["assess", *files, "--speed-kmh", "100"]) == 0

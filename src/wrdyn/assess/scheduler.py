@@ -68,9 +68,19 @@ class InProcessScheduler:
 
 
 def _peak_rss_bytes() -> int:
+    """This process's peak resident set [bytes]: on Linux its memory's own high-water mark
+    (``VmHWM``), since ``ru_maxrss`` keeps the mark across the fork and exec that start a spawned
+    worker, so a worker would count the memory of the process that started it."""
     import resource
     import sys
 
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1]) * 1024  # kB
+    except OSError:
+        pass
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     return int(peak if sys.platform == "darwin" else peak * 1024)  # Linux reports KiB
 
