@@ -80,9 +80,10 @@ def _factors_row(lam, beta, taus, ez, fac):  # pragma: no cover - compiled
     same numbers, the series of four small ``lam ta`` evaluated in lockstep (:func:`_series4`).
 
     The second mode of a conjugate pair takes the conjugates of the first's ``exp`` and phis:
-    every operation on them (products, sums, the division, ``exp``, ``sin``, ``cos``) gives the
-    conjugate of its result on the conjugates, exactly, so these are the numbers it would compute.
-    The powers of each offset are computed once for all modes."""
+    every operation on them (products, sums, the division, ``exp``, and ``sin`` and ``cos``,
+    which the C library computes as exactly odd and even) gives the conjugate of its result on
+    the conjugates, so these are the numbers it would compute (tested bit for bit against the
+    one-point factors). The powers of each offset are computed once for all modes."""
     T = taus.size
     T4 = T - T % 4
     ph = np.empty((T, 4), dtype=np.complex128)  # the phis of the current mode at every offset
