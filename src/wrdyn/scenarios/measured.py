@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
@@ -23,7 +22,7 @@ from ..excitations import MeasuredProfile, read_profile_csv
 from ..excitations.reconstruct import DEFAULT_RECONSTRUCTION, check_reconstruction
 from ..excitations.waveband import filter_waveband, waveband_label
 from ..models import Model
-from ..timedomain import StateSpace, TimeHistory
+from ..timedomain import StateSpace, TimeHistory, fastest_angular_frequency
 from ..timedomain.grid import (
     SPEED_RESOLUTION_KMH,
     grid_response,
@@ -96,21 +95,13 @@ class MeasuredResponse:
         return self.speed_range_m_s[0] != self.speed_range_m_s[1]
 
 
-@lru_cache(maxsize=256)
-def _fastest_hz(a: bytes, n: int) -> float:
-    """The largest ``|eigenvalue|`` of ``A`` / 2 pi [Hz], once per model (every file and speed
-    of a run asks)."""
-    return float(np.max(np.abs(np.linalg.eigvals(np.frombuffer(a).reshape(n, n))))) / (2 * math.pi)
-
-
 def coarse_sampling_warning(ss: StateSpace, speed_m_s: float, step_m: float) -> str | None:
     """One line if the grid has fewer than 4 samples per wavelength ``V / f`` of the fastest mode.
 
     At 0.25 m and 100 km/h the paper's wheelset resonates at a 0.8 m wavelength: no reconstruction
     then gets the unfiltered maximum within a few per cent.
     """
-    A = np.ascontiguousarray(ss.A, dtype=float)
-    f = _fastest_hz(A.tobytes(), A.shape[0])
+    f = fastest_angular_frequency(ss) / (2 * math.pi)
     wavelength = speed_m_s / f if f > 0 else math.inf
     if wavelength / step_m >= 4.0:
         return None

@@ -15,6 +15,7 @@ from functools import lru_cache
 import numpy as np
 
 from .statespace import StateSpace
+from .steps import fastest_angular_frequency
 
 __all__ = [
     "MAX_CANDIDATES",
@@ -93,11 +94,9 @@ def extreme(
 def candidate_steps(k: np.ndarray, c0: int, c1: int) -> np.ndarray:
     """The steps the search scans for the candidate samples ``k``: each candidate's two steps
     (before and after it) within ``c0 .. c1 - 1``, in order."""
-    lo, hi = c0, max(c0, c1 - 1)
-    if k.size <= MAX_CANDIDATES:  # a few (the usual case): in Python, numpy's calls cost more
-        steps = {min(max(int(j) + d, lo), hi) for j in k.tolist() for d in (-1, 0)}
-        return np.array(sorted(steps), dtype=np.int64)
-    return np.unique(np.clip(np.concatenate((k - 1, k)), lo, hi))
+    lo, hi = c0, max(c0, c1 - 1)  # at most MAX_CANDIDATES: in Python, numpy's calls cost more
+    steps = {min(max(int(j) + d, lo), hi) for j in k.tolist() for d in (-1, 0)}
+    return np.array(sorted(steps), dtype=np.int64)
 
 
 def search_both(
@@ -190,5 +189,5 @@ def _margin(model: StateSpace, dt: float) -> float:
 
 @lru_cache(maxsize=4096)
 def _margin_of(a: bytes, n: int, dt: float) -> float:
-    w = float(np.max(np.abs(np.linalg.eigvals(np.frombuffer(a).reshape(n, n)))))
+    w = fastest_angular_frequency(np.frombuffer(a).reshape(n, n))
     return 2.0 * (1.0 - math.cos(min(math.pi, w * dt / 2.0)))

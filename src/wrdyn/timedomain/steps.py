@@ -17,6 +17,7 @@ Each caller keeps its own numbers (points per period, thresholds) as arguments.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -45,7 +46,16 @@ def fastest_angular_frequency(state_space: object) -> float:
         The fastest angular frequency [rad/s] (the natural frequency of an underdamped mode,
         the decay rate of a real one).
     """
-    return float(np.max(np.abs(np.linalg.eigvals(_matrix(state_space)))))
+    A = np.ascontiguousarray(_matrix(state_space))
+    return _fastest_of(A.tobytes(), A.dtype.str, A.shape)
+
+
+@lru_cache(maxsize=256)
+def _fastest_of(a: bytes, dtype: str, shape: tuple[int, ...]) -> float:
+    """:func:`fastest_angular_frequency` of ``A`` given as bytes, once per matrix (every file,
+    chunk and speed of a run asks it of the same few models)."""
+    A = np.frombuffer(a, dtype=np.dtype(dtype)).reshape(shape)
+    return float(np.max(np.abs(np.linalg.eigvals(A))))
 
 
 def slowest_decay_rate(state_space: object) -> float:
