@@ -197,13 +197,13 @@ def _outputs(ss, q, Wk, inp: _SteppedInput, s: np.ndarray, outputs):
     s_grid = inner if not inp.shift else np.ascontiguousarray(s[1:3]).reshape(2, -1)[:, grid]
     V_grid = inp.V[grid // m]
     curv = ss.has_curvature_term
-    V = np.ascontiguousarray(inp.V, dtype=float)
+    speeds = (np.ascontiguousarray(inp.V, dtype=float), float(V_last[0]))
+    last = np.ascontiguousarray(last[:, 0], dtype=float)
     y, y_left = {}, {}
     for i in range(ss.C.shape[0]) if outputs is None else outputs:
         cw = np.ascontiguousarray(ss.C[i] @ Wk, dtype=complex)
         F = float(ss.F[i]) if curv else 0.0
-        args = (float(ss.D[i]), float(ss.E[i]), F, bool(curv))
-        yi = output_pass(cw, q, s, np.ascontiguousarray(last[:, 0], dtype=float), V, float(V_last[0]), *args)
+        yi = output_pass(cw, q, s, last, *speeds, float(ss.D[i]), float(ss.E[i]), F, bool(curv))
         yl = yi.copy()
         jump = ss.E[i] * (Vl * left[0] - V_grid * s_grid[0])
         if curv:
