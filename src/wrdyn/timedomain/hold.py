@@ -28,18 +28,9 @@ from functools import cached_property, lru_cache
 import numpy as np
 import scipy.linalg
 
-from .peaks import (  # noqa: F401  (re-exported: moved)
-    _EXACT,
-    _SCAN,
-    _ZOOM_POINTS,
-    _ZOOMS,
-    MAX_CANDIDATES,
-    ZOOM_OFFSETS,
-    _by_output_at,
-    _margin,
-    extreme,
-)
-from .recursion import ORDER, ModalRecursion, kept_modes, modal_recursion  # noqa: F401  (re-exported)
+from .evaluator import local_evaluator
+from .peaks import _SCAN, MAX_CANDIDATES, _by_output_at, extreme  # noqa: F401  (_SCAN, _by_output_at: re-exported)
+from .recursion import ORDER, kept_modes, modal_recursion
 from .statespace import StateSpace
 from .steps import COND_MAX, modes
 
@@ -252,75 +243,14 @@ class HoldResponse:
         return out
 
     def _local(self, k: np.ndarray, output: int, points: int):
-        """``f(tau)``: the exact output ``output`` at offsets ``tau`` [s] into the steps ``k``.
-
-        ``tau`` is (T,) (the same offsets on every step) or (len(k), T), ``T = points``; the
-        result (len(k), T).
-        The states and input derivatives of the steps are gathered once, and offsets shared by
-        every step have their exponential factors computed once (what the peak search repeats);
-        the evaluation is one compiled loop (:func:`wrdyn.timedomain.kernel_eval.local_output`).
-        """
-        m, modal = self.model, self._modal
-        k = np.asarray(k, dtype=int).reshape(-1)
-        if modal is None:
-            return _by_output_at(self, k, output, points)
-        from .kernel_eval import local_output  # numba: only on the routes that run it
-        from .kernel_pass import search
-
-        lam, W, Winv, beta = modal
-        d = np.ascontiguousarray(self.inputs.at(k), dtype=float)  # (4, S)
-        xk = np.ascontiguousarray(self.states(k), dtype=float)  # (S, n)
-        c = np.ascontiguousarray(m.C[output], dtype=float)
-        direct = np.array([m.D[output], m.E[output], m.F[output] if m.has_curvature_term else 0.0])
-
-        def modal_output(tau: np.ndarray) -> np.ndarray:
-            tau = np.asarray(tau, dtype=float)
-            shared = tau.ndim == 1
-            tau = np.ascontiguousarray(np.broadcast_to(tau, (k.size, tau.shape[-1])))
-            return local_output(lam, W, Winv, beta, c, direct, xk, d, tau, shared)
-
-        def search_passes(taus, sign, top, shared, part=slice(None)):
-            """The peak search after its candidates on these steps (``part`` of them: a slice),
-            compiled (:func:`wrdyn.timedomain.kernel_pass.search`): ``taus`` (steps, T) the scan's
-            offsets (``shared``: all ``taus[0]``), ``top`` the steps' lengths [s]. Returns
-            ``(value, step, offset [s])``."""
-            ks = k[part].astype(np.int64)
-            grid = np.empty((ks.size, points))  # (filled: cheaper than broadcast_to and a copy)
-            grid[...] = taus
-            top = np.asarray(top, dtype=float).reshape(-1)
-            top = np.full(ks.size, top[0]) if top.size == 1 else np.ascontiguousarray(top)
-            taus = grid
-            ez0, fac0 = _scan_factors(_key(lam), _key(beta), taus[0].tobytes()) if shared else _NO_FACTORS
-            args = (taus, bool(shared), top, float(sign), ZOOM_OFFSETS, _ZOOMS, _EXACT, ez0, fac0)
-            x_part, d_part = np.ascontiguousarray(xk[part]), np.ascontiguousarray(d[:, part])
-            v, step, t = search(lam, W, Winv, beta, c, direct, x_part, d_part, ks, *args)
-            return float(v), int(step), float(t)
-
-        modal_output.search = search_passes
-        return modal_output
+        """``f(tau)``: the exact output ``output`` at offsets ``tau`` [s] into the steps ``k``, with
+        a compiled ``f.search`` (:func:`wrdyn.timedomain.evaluator.local_evaluator`)."""
+        return local_evaluator(self, k, output, points)
 
     def extreme(self, output: int, sign: float, c0: int, c1: int) -> tuple[float, int, float]:
         """Largest ``sign * output`` of the continuous response on the steps ``c0 .. c1 - 1``
         (:func:`wrdyn.timedomain.peaks.extreme`). Returns ``(value, step, offset [s])``."""
         return extreme(self, output, sign, c0, c1)
-
-
-_NO_FACTORS = (np.empty((0, 1), dtype=complex), np.empty((0, 1, 4), dtype=complex))
-
-
-def _key(a: np.ndarray) -> tuple[bytes, str]:
-    return a.tobytes(), a.dtype.str
-
-
-@lru_cache(maxsize=256)
-def _scan_factors(lam: tuple, beta: tuple, taus: bytes) -> tuple[np.ndarray, np.ndarray]:
-    """The factors of the peak search's scan offsets (the same for every search of a run):
-    :func:`wrdyn.timedomain.kernel_eval.shared_factors`, cached (``lam``, ``beta`` as bytes with their
-    dtypes: the compiled evaluator's own)."""
-    from .kernel_eval import shared_factors
-
-    lam_a, beta_a = (np.frombuffer(b, dtype=np.dtype(t)) for b, t in (lam, beta))
-    return shared_factors(lam_a, beta_a, np.frombuffer(taus))
 
 
 @lru_cache(maxsize=64)
