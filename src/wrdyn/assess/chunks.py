@@ -125,43 +125,49 @@ def _response(values: np.ndarray, first: int, n_points: int, g0: int, g1: int, p
         else:
             resp, i_dq, dq, filt = varying_grid_response(systems[0], *grid, **kw)
         return resp, i_dq, dq, filt, resp.dt_steps
-    kw = dict(step_m=plan.step_m, speed_m_s=plan.speed_m_s, substeps=plan.substeps, sos=plan.sos)
-    kw["reconstruction"] = plan.reconstruction
+    kw = _one_speed(plan)
     if len(systems) > 1:
         return *wheels_grid_response(systems, positions, *grid, **kw), plan.dt_s
     return *grid_response(systems[0], *grid, **kw), plan.dt_s
+
+
+def _one_speed(plan: RunPlan) -> dict:
+    """The keyword arguments of the one-speed routes (:mod:`wrdyn.timedomain.grid`) for ``plan``."""
+    return dict(
+        step_m=plan.step_m,
+        speed_m_s=plan.speed_m_s,
+        substeps=plan.substeps,
+        sos=plan.sos,
+        reconstruction=plan.reconstruction,
+    )
+
+
+def _located(extreme: tuple[float, int, float], x_first: float, h: float, dt: float) -> tuple[float, float]:
+    """``(value, position [m])`` of an extreme ``(value, step, offset [s])`` of a run whose sample
+    0 is at ``x_first`` [m], ``h`` [m] apart, the step ``dt`` [s] long."""
+    value, step, offset = extreme
+    return value, x_first + h * (step + offset / dt)
 
 
 def _one_pass(values, first, n_points, g0, g1, plan: RunPlan, span, tails, x_first, h) -> Partial | None:
     """The :func:`_partial` of the run over grid points ``g0..g1`` computed in one compiled pass
     (:func:`wrdyn.timedomain.grid.grid_statistics`: the same numbers), or None where that pass
     does not apply (several wheels, a varying speed, a reconstruction that is not C2, ...)."""
-    positions, systems = plan.vehicle.wheel_systems()
+    _, systems = plan.vehicle.wheel_systems()
     if plan.step_speeds_m_s is not None or len(systems) > 1:
         return None
-    kw = dict(step_m=plan.step_m, speed_m_s=plan.speed_m_s, substeps=plan.substeps, sos=plan.sos)
-    st = grid_statistics(
-        systems[0],
-        values,
-        first,
-        n_points,
-        g0,
-        g1,
-        reconstruction=plan.reconstruction,
-        span=span,
-        tails=tails,
-        **kw,
-    )
+    kw = _one_speed(plan)
+    st = grid_statistics(systems[0], values, first, n_points, g0, g1, span=span, tails=tails, **kw)
     if st is None:
         return None
-    (vmax, kmax, tmax), (vmin, kmin, tmin), dt = st.maximum, st.minimum, plan.dt_s
+    (vmax, pmax), (vmin, pmin) = (_located(e, x_first, h, plan.dt_s) for e in (st.maximum, st.minimum))
     return Partial(
         samples=st.samples,
         sum_sq=st.sum_sq,
         max_value=vmax,
-        max_position=x_first + h * (kmax + tmax / dt),
+        max_position=pmax,
         min_value=vmin,
-        min_position=x_first + h * (kmin + tmin / dt),
+        min_position=pmin,
         top=st.top,
         bottom=st.bottom,
     )
@@ -171,17 +177,17 @@ def _partial(resp, i_dq, dq, filt, span, tails, x_first, h, dt) -> Partial:
     """The mergeable statistics of the samples ``c0:end`` (steps ``c0:c1``) of one response."""
     c0, c1, end = span
     core_dq, core_f = dq[c0:end], filt[c0:end]
-    vmax, kmax, tmax = resp.extreme(i_dq, 1.0, c0, c1)
-    vmin, kmin, tmin = resp.extreme(i_dq, -1.0, c0, c1)
-    dt_max, dt_min = (dt, dt) if np.ndim(dt) == 0 else (dt[kmax], dt[kmin])  # a varying speed: per step
+    ext = [resp.extreme(i_dq, sign, c0, c1) for sign in (1.0, -1.0)]
+    # the step's dt: one number, or (a varying speed) that of the extreme's step
+    (vmax, pmax), (vmin, pmin) = (_located(e, x_first, h, dt if np.ndim(dt) == 0 else dt[e[1]]) for e in ext)
     top, bottom = _tails(core_f, *tails)
     return Partial(
         samples=int(core_dq.size),
         sum_sq=_sum_squares(core_dq),
         max_value=vmax,
-        max_position=x_first + h * (kmax + tmax / dt_max),
+        max_position=pmax,
         min_value=vmin,
-        min_position=x_first + h * (kmin + tmin / dt_min),
+        min_position=pmin,
         top=top,
         bottom=bottom,
     )
